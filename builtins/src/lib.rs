@@ -14,6 +14,7 @@ pub mod geometry;
 pub mod physics;
 pub mod pose;
 pub mod predicates;
+pub mod seeing;
 pub mod terms;
 pub mod world;
 

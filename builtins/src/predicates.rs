@@ -30,17 +30,17 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 /// Name the public predicate in errors raised by a helper native.
-fn ctx(m: &mut Machine, name: &str, arity: u32) {
+pub(crate) fn ctx(m: &mut Machine, name: &str, arity: u32) {
     m.cur_pred = (Atom::new(name), arity);
 }
 
-fn ws(m: &mut Machine) -> &mut WorldState {
+pub(crate) fn ws(m: &mut Machine) -> &mut WorldState {
     m.ext::<WorldState>()
 }
 
 /// Resolve a file a KB names: as given (relative to the working directory),
 /// else relative to the folder of the file being consulted.
-fn resolve_file(m: &mut Machine, f: &str) -> Option<PathBuf> {
+pub(crate) fn resolve_file(m: &mut Machine, f: &str) -> Option<PathBuf> {
     let p = PathBuf::from(f);
     if p.is_file() {
         return Some(p);
@@ -56,7 +56,7 @@ fn resolve_file(m: &mut Machine, f: &str) -> Option<PathBuf> {
     None
 }
 
-fn warn(m: &mut Machine, msg: &str) {
+pub(crate) fn warn(m: &mut Machine, msg: &str) {
     load::report(m, "Warning", None, msg);
 }
 
@@ -287,7 +287,7 @@ fn spawn5(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
 }
 
 /// The current world and a target in it.
-fn cur_target(m: &mut Machine, c: Cell) -> PResult<(usize, Target)> {
+pub(crate) fn cur_target(m: &mut Machine, c: Cell) -> PResult<(usize, Target)> {
     let cur = ws(m).current;
     let w = std::mem::take(&mut ws(m).worlds[cur]);
     let r = terms::target(m, &w, c);
@@ -297,7 +297,11 @@ fn cur_target(m: &mut Machine, c: Cell) -> PResult<(usize, Target)> {
 
 /// Run `f` with world `w` taken out of the state (so that the heap can be
 /// used while reading the world).
-fn with_world_ref<R>(m: &mut Machine, w: usize, f: impl FnOnce(&mut Machine, &World) -> R) -> R {
+pub(crate) fn with_world_ref<R>(
+    m: &mut Machine,
+    w: usize,
+    f: impl FnOnce(&mut Machine, &World) -> R,
+) -> R {
     let world = std::mem::take(&mut ws(m).worlds[w]);
     let r = f(m, &world);
     ws(m).worlds[w] = world;
@@ -436,7 +440,7 @@ fn set_pose(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     place(m, args, false)
 }
 
-fn model_arg(m: &mut Machine, c: Cell) -> PResult<(usize, usize)> {
+pub(crate) fn model_arg(m: &mut Machine, c: Cell) -> PResult<(usize, usize)> {
     match cur_target(m, c)? {
         (cur, Target::Model(k)) => Ok((cur, k)),
         _ => Err(PrologError::type_err("model", m.deref(c))),
@@ -685,7 +689,7 @@ fn simulate(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
 // ------------------------------------------------- geometric relations
 
 /// Targets of the bodies a relation enumerates: each object, each link.
-fn body_target(b: BodyId) -> Target {
+pub(crate) fn body_target(b: BodyId) -> Target {
     match b {
         BodyId::Object(i) => Target::Object(i),
         BodyId::Link(k, l) => Target::Link(k, l),

@@ -1,0 +1,37 @@
+//! Seeing: off-screen id-buffer rendering, and the visibility and occlusion
+//! it decides.
+//!
+//! CRAM decides whether the robot sees an object by rendering the scene
+//! with one flat colour (an id) per object and counting pixels. A
+//! [`scene::Scene`] lists what can be seen (every body with geometry, each
+//! with an id), a [`camera::Camera`] says from where (a pinhole in ROS's
+//! optical frame), and an [`IdRenderer`] turns the two into an
+//! [`image::IdImage`]: one id and one depth per pixel. Two renderers
+//! implement it and must agree within a few border pixels: a ray caster on
+//! the CPU over parry's shapes, and a rasteriser on the GPU with wgpu.
+
+pub mod camera;
+pub mod gpu;
+pub mod image;
+pub mod scene;
+
+use camera::Camera;
+use image::{IdImage, PixelRect};
+use scene::Scene;
+
+/// Something that renders id buffers.
+///
+/// Conventions both back ends keep (so that their pixel counts agree):
+/// pixel `(u, v)` is sampled at its centre `(u + 0.5, v + 0.5)`, `v` grows
+/// downwards; a surface point is drawn when its depth along the optical
+/// axis lies in `[near, far]` (geometry nearer than `near` is clipped away,
+/// so what lies behind it shows); faces are not culled (the inside of a
+/// cut-open body is seen); the nearest surface wins, ties to the lower id.
+pub trait IdRenderer: Send {
+    /// Render the ids of `scene` seen by `cam`. With a `window`, only the
+    /// pixels inside it need be rendered; the others are left empty (id 0).
+    fn render_ids(&mut self, scene: &Scene, cam: &Camera, window: Option<PixelRect>) -> IdImage;
+
+    /// A short name for messages and benchmarks (`cpu`, `gpu`).
+    fn name(&self) -> &'static str;
+}
