@@ -11,6 +11,7 @@
 
 pub mod embed;
 pub mod geometry;
+pub mod kinematics;
 pub mod physics;
 pub mod pose;
 pub mod predicates;

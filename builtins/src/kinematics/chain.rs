@@ -1,0 +1,511 @@
+//! Kinematic chains: the joints between a base link and a tip link of a
+//! URDF model, with every fixed joint folded into a constant transform.
+//!
+//! Inverse kinematics evaluates forward kinematics hundreds of times per
+//! solve, so a chain keeps only what moves: one segment per movable joint
+//! (the constant transform from the previous segment's frame to this joint's
+//! frame, the axis, revolute or prismatic) and one constant transform after
+//! the last joint (the fixed joints to the tip plus an optional tool
+//! offset). The PR2's gripper tool frame hangs off `?_wrist_roll_link` by a
+//! fixed joint, so a chain to `r_gripper_tool_frame` is the same 7 joints as
+//! one to `r_wrist_roll_link` with a longer constant tail.
+//!
+//! Mimic joints on the path: when the joint they follow is one of the
+//! chain's own joints they move with it (value = multiplier · source +
+//! offset, and the Jacobian column of the source gains their contribution);
+//! when it is not, they are folded as fixed at the value they take with
+//! their source at 0 (the offset). A chain has no model state, so "the
+//! current value of a joint outside the chain" is not something it can
+//! know; no PR2 arm or head chain has a mimic joint on its path.
+
+use crate::pose::Pose;
+use crate::world::objects::Model;
+use crate::world::urdf::{JointKind, ModelDef};
+use envision_interpreter::Atom;
+use rapier3d::glamx::{DQuat, DVec3};
+use std::f64::consts::PI;
+
+/// Why a chain cannot be built.
+#[derive(Debug, Clone)]
+pub enum ChainError {
+    /// No link of that name in the model.
+    UnknownLink(String),
+    /// The base is not on the tip's path to the root.
+    NotAnAncestor {
+        /// The base link asked for.
+        base: String,
+        /// The tip link asked for.
+        tip: String,
+    },
+}
+
+impl std::fmt::Display for ChainError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ChainError::UnknownLink(l) => write!(f, "no link {l} in the model"),
+            ChainError::NotAnAncestor { base, tip } => {
+                write!(f, "{base} is not an ancestor of {tip}")
+            }
+        }
+    }
+}
+
+/// One movable joint of a chain.
+#[derive(Clone, Debug)]
+pub(crate) struct Segment {
+    /// The joint frame in the previous segment's moved frame (or the base
+    /// link's frame for the first): fixed joints folded in, then the joint's
+    /// own origin.
+    pub(crate) pre: Pose,
+    /// Unit axis in the joint frame.
+    pub(crate) axis: DVec3,
+    /// Translation along the axis rather than rotation about it.
+    pub(crate) prismatic: bool,
+    /// Which chain variable drives it.
+    pub(crate) var: usize,
+    /// Value = `mult * q[var] + offset` (1 and 0 unless a mimic joint).
+    pub(crate) mult: f64,
+    /// See `mult`.
+    pub(crate) offset: f64,
+}
+
+impl Segment {
+    #[inline]
+    pub(crate) fn value(&self, q: &[f64]) -> f64 {
+        self.mult * q[self.var] + self.offset
+    }
+
+    #[inline]
+    pub(crate) fn motion(&self, v: f64) -> Pose {
+        if self.prismatic {
+            Pose {
+                t: self.axis * v,
+                q: DQuat::IDENTITY,
+            }
+        } else {
+            Pose {
+                t: DVec3::ZERO,
+                q: DQuat::from_axis_angle(self.axis, v),
+            }
+        }
+    }
+}
+
+/// The movable joints from a base link to a tip link.
+#[derive(Clone, Debug)]
+pub struct Chain {
+    /// Link index of the base in the `ModelDef`.
+    pub base_link: usize,
+    /// Link index of the tip.
+    pub tip_link: usize,
+    /// An extra fixed frame after the tip link (identity unless set with
+    /// [`Chain::with_tip_offset`]).
+    pub tip_offset: Pose,
+    /// The chain's variables: movable, non-mimic joint indices
+    /// (`def.joints`), base to tip.
+    pub joints: Vec<usize>,
+    /// Lower limit per variable (`-inf` when unlimited).
+    pub lower: Vec<f64>,
+    /// Upper limit per variable (`inf` when unlimited).
+    pub upper: Vec<f64>,
+    /// Per variable: an unlimited rotation (continuous, or revolute without
+    /// limits), whose values are wrapped into (-pi, pi].
+    pub continuous: Vec<bool>,
+    pub(crate) segs: Vec<Segment>,
+    /// Fixed transform from the last segment's moved frame to the tip link.
+    post: Pose,
+    /// `post` then `tip_offset`.
+    pub(crate) tail: Pose,
+}
+
+/// Wrap an angle into (-pi, pi].
+pub fn wrap_angle(a: f64) -> f64 {
+    if a > -PI && a <= PI {
+        return a;
+    }
+    let r = a.rem_euclid(2.0 * PI); // [0, 2pi)
+    if r > PI {
+        r - 2.0 * PI
+    } else {
+        r
+    }
+}
+
+impl Chain {
+    /// The chain of `def` from link `base` to link `tip` (names).
+    pub fn new(def: &ModelDef, base: &str, tip: &str) -> Result<Chain, ChainError> {
+        let link = |n: &str| {
+            def.link_index
+                .get(&Atom::new(n))
+                .copied()
+                .ok_or_else(|| ChainError::UnknownLink(n.to_string()))
+        };
+        let base_link = link(base)?;
+        let tip_link = link(tip)?;
+        // The joint whose child is each link.
+        let mut parent_joint = vec![usize::MAX; def.links.len()];
+        for (j, jd) in def.joints.iter().enumerate() {
+            if jd.child < parent_joint.len() {
+                parent_joint[jd.child] = j;
+            }
+        }
+        // Walk up from the tip; the walk is bounded by the link count, so a
+        // malformed (cyclic) tree cannot loop.
+        let mut path = Vec::new();
+        let mut l = tip_link;
+        while l != base_link {
+            let j = parent_joint[l];
+            if j == usize::MAX || path.len() > def.links.len() {
+                return Err(ChainError::NotAnAncestor {
+                    base: base.to_string(),
+                    tip: tip.to_string(),
+                });
+            }
+            path.push(j);
+            l = def.joints[j].parent;
+        }
+        path.reverse();
+
+        let mut joints = Vec::new();
+        let mut lower = Vec::new();
+        let mut upper = Vec::new();
+        let mut continuous = Vec::new();
+        for &j in &path {
+            let jd = &def.joints[j];
+            if jd.movable() {
+                joints.push(j);
+                let rot = matches!(jd.kind, JointKind::Revolute | JointKind::Continuous);
+                if jd.limited() {
+                    lower.push(jd.lower);
+                    upper.push(jd.upper);
+                    continuous.push(false);
+                } else {
+                    lower.push(f64::NEG_INFINITY);
+                    upper.push(f64::INFINITY);
+                    continuous.push(rot);
+                }
+            }
+        }
+        let mut segs = Vec::new();
+        let mut cur = Pose::IDENTITY;
+        for &j in &path {
+            let jd = &def.joints[j];
+            let prismatic = jd.kind == JointKind::Prismatic;
+            let drive = match (jd.kind, jd.mimic) {
+                (JointKind::Fixed, _) => None,
+                (_, None) => joints.iter().position(|&x| x == j).map(|v| (v, 1.0, 0.0)),
+                (_, Some((src, mult, off))) => match joints.iter().position(|&x| x == src) {
+                    Some(v) => Some((v, mult, off)),
+                    None => {
+                        // Folded as fixed at its value with the source at 0.
+                        let s = Segment {
+                            pre: Pose::IDENTITY,
+                            axis: jd.axis,
+                            prismatic,
+                            var: 0,
+                            mult: 0.0,
+                            offset: off,
+                        };
+                        cur = cur.compose(&jd.origin).compose(&s.motion(off));
+                        continue;
+                    }
+                },
+            };
+            match drive {
+                None => cur = cur.compose(&jd.origin),
+                Some((var, mult, offset)) => {
+                    segs.push(Segment {
+                        pre: cur.compose(&jd.origin),
+                        axis: jd.axis.normalize_or_zero(),
+                        prismatic,
+                        var,
+                        mult,
+                        offset,
+                    });
+                    cur = Pose::IDENTITY;
+                }
+            }
+        }
+        Ok(Chain {
+            base_link,
+            tip_link,
+            tip_offset: Pose::IDENTITY,
+            joints,
+            lower,
+            upper,
+            continuous,
+            segs,
+            post: cur,
+            tail: cur,
+        })
+    }
+
+    /// The same chain with a fixed frame `p` (in the tip link's frame)
+    /// added after the tip.
+    pub fn with_tip_offset(mut self, p: Pose) -> Chain {
+        self.tip_offset = p;
+        self.tail = self.post.compose(&p);
+        self
+    }
+
+    /// Number of variables.
+    pub fn dof(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// The current values of the chain's joints in `model`.
+    pub fn read(&self, model: &Model) -> Vec<f64> {
+        self.joints
+            .iter()
+            .map(|&j| model.joints.get(j).copied().unwrap_or(0.0))
+            .collect()
+    }
+
+    /// Set the chain's joints of `model` to `q` and recompute its links.
+    pub fn write(&self, model: &mut Model, q: &[f64]) {
+        for (&j, &v) in self.joints.iter().zip(q) {
+            if let Some(x) = model.joints.get_mut(j) {
+                *x = v;
+            }
+        }
+        model.update();
+    }
+
+    /// The world pose of the base link in `model` now.
+    pub fn base_pose(&self, model: &Model) -> Pose {
+        model
+            .links
+            .get(self.base_link)
+            .copied()
+            .unwrap_or(model.base)
+    }
+
+    /// Forward kinematics: the world pose of the tip (with its offset) for
+    /// the base link at `base_world` and chain values `q`.
+    pub fn tip_pose(&self, base_world: &Pose, q: &[f64]) -> Pose {
+        let mut p = *base_world;
+        for s in &self.segs {
+            p = p.compose(&s.pre).compose(&s.motion(s.value(q)));
+        }
+        p.compose(&self.tail)
+    }
+
+    /// Clamp `q` into the limits and wrap the unlimited rotations.
+    pub fn normalize(&self, q: &mut [f64]) {
+        for (k, v) in q.iter_mut().enumerate() {
+            if self.continuous[k] {
+                *v = wrap_angle(*v);
+            } else {
+                *v = v.clamp(self.lower[k], self.upper[k]);
+            }
+        }
+    }
+
+    /// Are all values within the limits (with a tolerance `eps`)?
+    pub fn within_limits(&self, q: &[f64], eps: f64) -> bool {
+        q.iter()
+            .enumerate()
+            .all(|(k, &v)| v.is_finite() && v >= self.lower[k] - eps && v <= self.upper[k] + eps)
+    }
+
+    /// The point the chain's reach is measured from (in the base link's
+    /// frame) and a bound on the distance of the tip from it: the origin
+    /// of the first joint when it is a rotation (it does not move), the
+    /// base link's origin otherwise; the sum of the lengths of the constant
+    /// offsets after it, plus the travel of prismatic joints. `inf` when a
+    /// prismatic joint is unlimited.
+    pub fn reach(&self) -> (DVec3, f64) {
+        let mut r = self.tail.t.length();
+        let mut centre = DVec3::ZERO;
+        for (i, s) in self.segs.iter().enumerate() {
+            if i == 0 && !s.prismatic {
+                centre = s.pre.t;
+            } else {
+                r += s.pre.t.length();
+            }
+            if s.prismatic {
+                let lo = self.lower[s.var] * s.mult + s.offset;
+                let hi = self.upper[s.var] * s.mult + s.offset;
+                r += lo.abs().max(hi.abs());
+            }
+        }
+        (centre, r)
+    }
+
+    /// World origins and axes of every segment's joint and the tip pose
+    /// (for Jacobians), written into `frames` (one per segment).
+    pub(crate) fn frames(
+        &self,
+        base_world: &Pose,
+        q: &[f64],
+        frames: &mut [(DVec3, DVec3)],
+    ) -> Pose {
+        let mut p = *base_world;
+        for (s, f) in self.segs.iter().zip(frames.iter_mut()) {
+            p = p.compose(&s.pre);
+            *f = (p.t, p.q * s.axis);
+            p = p.compose(&s.motion(s.value(q)));
+        }
+        p.compose(&self.tail)
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+    use crate::world::urdf;
+    use std::path::PathBuf;
+    use std::sync::Arc;
+
+    /// The project's own PR2 (no meshes needed).
+    pub(crate) fn kb_pr2() -> Arc<ModelDef> {
+        let f = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../kb/models/pr2.urdf");
+        let mut w = Vec::new();
+        Arc::new(urdf::load(&f, &[], &mut w).expect("kb pr2 loads"))
+    }
+
+    fn lcg(s: &mut u64) -> f64 {
+        *s = s
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (*s >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    fn close(a: &Pose, b: &Pose) -> bool {
+        a.distance(b) < 1e-9 && a.angle_to(b) < 1e-7
+    }
+
+    #[test]
+    fn chain_fk_equals_model_fk() {
+        let def = kb_pr2();
+        let base = Pose::from_xyz_rpy([-1.0, 0.2, 0.0], [0.0, 0.0, 1.3]);
+        let mut s = 7u64;
+        for (b, t) in [
+            ("torso_lift_link", "r_gripper_tool_frame"),
+            ("torso_lift_link", "l_gripper_tool_frame"),
+            ("torso_lift_link", "r_wrist_roll_link"),
+            ("torso_lift_link", "wide_stereo_optical_frame"),
+            ("base_footprint", "r_gripper_tool_frame"),
+        ] {
+            let c = Chain::new(&def, b, t).unwrap();
+            let mut model = Model::new(Atom::new("pr2"), def.clone(), base);
+            for _ in 0..50 {
+                let q: Vec<f64> = (0..c.dof())
+                    .map(|k| {
+                        let (lo, hi) = (c.lower[k].max(-3.0), c.upper[k].min(3.0));
+                        lo + (hi - lo) * lcg(&mut s)
+                    })
+                    .collect();
+                c.write(&mut model, &q);
+                assert_eq!(c.read(&model), q);
+                let full = def.forward_kinematics(&model.base, &model.joints);
+                let got = c.tip_pose(&c.base_pose(&model), &q);
+                assert!(close(&got, &full[c.tip_link]), "{b} -> {t}");
+            }
+        }
+    }
+
+    #[test]
+    fn pr2_chains_have_the_expected_joints() {
+        let def = kb_pr2();
+        let names = |c: &Chain| -> Vec<&str> {
+            c.joints
+                .iter()
+                .map(|&j| def.joints[j].name.name())
+                .collect()
+        };
+        let arm = Chain::new(&def, "torso_lift_link", "r_gripper_tool_frame").unwrap();
+        assert_eq!(
+            names(&arm),
+            [
+                "r_shoulder_pan_joint",
+                "r_shoulder_lift_joint",
+                "r_upper_arm_roll_joint",
+                "r_elbow_flex_joint",
+                "r_forearm_roll_joint",
+                "r_wrist_flex_joint",
+                "r_wrist_roll_joint"
+            ]
+        );
+        assert_eq!(
+            arm.continuous,
+            [false, false, false, false, true, false, true]
+        );
+        assert!(arm.lower[4].is_infinite() && arm.upper[6].is_infinite());
+        let head = Chain::new(&def, "torso_lift_link", "wide_stereo_optical_frame").unwrap();
+        assert_eq!(names(&head), ["head_pan_joint", "head_tilt_joint"]);
+        let (_, reach) = arm.reach();
+        assert!(reach > 0.8 && reach < 1.5, "{reach}");
+    }
+
+    #[test]
+    fn tip_offset_is_applied_in_the_tip_frame() {
+        let def = kb_pr2();
+        let off = Pose::from_xyz(0.1, 0.0, 0.0);
+        let a = Chain::new(&def, "torso_lift_link", "r_gripper_tool_frame").unwrap();
+        let b = a.clone().with_tip_offset(off);
+        let q = [0.1, 0.2, -0.3, -0.5, 1.0, -0.4, 2.0];
+        let pa = a.tip_pose(&Pose::IDENTITY, &q);
+        let pb = b.tip_pose(&Pose::IDENTITY, &q);
+        assert!(close(&pa.compose(&off), &pb));
+    }
+
+    #[test]
+    fn bad_chains_are_errors() {
+        let def = kb_pr2();
+        assert!(matches!(
+            Chain::new(&def, "torso_lift_link", "no_such_link"),
+            Err(ChainError::UnknownLink(l)) if l == "no_such_link"
+        ));
+        assert!(matches!(
+            Chain::new(&def, "r_gripper_tool_frame", "torso_lift_link"),
+            Err(ChainError::NotAnAncestor { .. })
+        ));
+        assert!(matches!(
+            Chain::new(&def, "l_shoulder_pan_link", "r_gripper_tool_frame"),
+            Err(ChainError::NotAnAncestor { .. })
+        ));
+        // A link to itself is a chain without joints.
+        let c = Chain::new(&def, "torso_lift_link", "torso_lift_link").unwrap();
+        assert_eq!(c.dof(), 0);
+    }
+
+    #[test]
+    fn angles_wrap_into_half_open_interval() {
+        assert_eq!(wrap_angle(PI), PI);
+        assert!((wrap_angle(-PI) - PI).abs() < 1e-12);
+        assert!((wrap_angle(3.0 * PI + 0.1) - (-PI + 0.1)).abs() < 1e-12);
+        assert!((wrap_angle(-7.0) - (-7.0 + 2.0 * PI)).abs() < 1e-12);
+    }
+
+    /// A mimic joint whose source is in the chain moves with it; one whose
+    /// source is outside is folded at its value with the source at 0.
+    #[test]
+    fn mimic_joints_follow_their_source_or_fold() {
+        let def = kb_pr2();
+        // In the kb PR2 (as in the real one) the finger tip joint mimics
+        // the finger joint.
+        let c = Chain::new(&def, "r_gripper_palm_link", "r_gripper_l_finger_tip_link").unwrap();
+        assert_eq!(c.dof(), 1);
+        assert_eq!(c.segs.len(), 2);
+        let mut model = Model::new(Atom::new("pr2"), def.clone(), Pose::IDENTITY);
+        c.write(&mut model, &[0.4]);
+        let full = def.forward_kinematics(&model.base, &model.joints);
+        let got = c.tip_pose(&c.base_pose(&model), &[0.4]);
+        assert!(close(&got, &full[c.tip_link]));
+        let at_zero = c.tip_pose(&c.base_pose(&model), &[0.0]);
+        assert!(!close(&got, &at_zero));
+        // Source outside the chain: no variable, the tip joint at 0.
+        let f = Chain::new(
+            &def,
+            "r_gripper_l_finger_link",
+            "r_gripper_l_finger_tip_link",
+        )
+        .unwrap();
+        assert_eq!(f.dof(), 0);
+        c.write(&mut model, &[0.0]);
+        let full = def.forward_kinematics(&model.base, &model.joints);
+        let got = f.tip_pose(&model.links[f.base_link], &[]);
+        assert!(close(&got, &full[f.tip_link]));
+    }
+}

@@ -1,0 +1,545 @@
+//! Inverse kinematics: damped least squares with adaptive (Levenberg–
+//! Marquardt) damping on the chain's geometric Jacobian, joint limits by
+//! clamping with an active set, and seeded random restarts.
+//!
+//! Why this method: a 7-joint arm is redundant, so the Jacobian is wide
+//! (6×7) and loses rank near singular configurations (the PR2's wrist and
+//! elbow pass through them in ordinary reaches). Plain Gauss–Newton steps
+//! blow up there; damped least squares `dq = Jᵀ (J Jᵀ + λ I)⁻¹ e` stays
+//! bounded. The damping follows Sugihara's rule (IEEE T-RO 2011,
+//! "Solvability-unconcerned inverse kinematics by the Levenberg–Marquardt
+//! method"): `λ = c · E + λ₀` with `E = ½ eᵀ e` the weighted squared error,
+//! so it is large far from the target (short, safe steps) and vanishes near
+//! it (Gauss–Newton's quadratic convergence at the end), and `c` adapts:
+//! a step that does not lower `E` is rejected and retried with 4× the
+//! damping, an accepted one halves it. The dual form `Jᵀ (J Jᵀ + λ I)⁻¹`
+//! needs only a 6×6 Cholesky on the stack whatever the chain's length, so
+//! the inner loop allocates nothing (the per-solve buffers are allocated
+//! once).
+//!
+//! Joint limits: a step is clamped into the limits; a joint already at a
+//! limit that the step pushes further out is frozen (its column removed)
+//! and the step recomputed, so the other joints take up the motion instead
+//! of the clamped step wasting the iteration. Unlimited rotations are
+//! wrapped into (-pi, pi].
+//!
+//! Full-pose errors are `[p_t - p; w · r]` with `r` the rotation vector of
+//! `R_target · R_currentᵀ`; the rotation weight `w` (metres per radian) puts
+//! a radian of orientation error on the scale of a link length, which is
+//! what keeps position and orientation converging together.
+//!
+//! A solve iterates from the seed, then from up to `restarts` random
+//! configurations within the limits drawn from the engine's `Rng` (so a
+//! seeded run is reproducible). It stops as soon as the error is 100 times
+//! below the tolerances (1e-4 m and 1e-3 rad for the defaults), so the
+//! answer is robust, not borderline; an attempt that stalls (damping grown
+//! past any use) gives up early, and one that ends within the tolerances
+//! without reaching the tight bound still counts. A target farther from
+//! the chain's first joint than its reach is refused before any iteration.
+
+use crate::kinematics::chain::Chain;
+use crate::pose::Pose;
+use envision_interpreter::library::system::Rng;
+use rapier3d::glamx::{DQuat, DVec3};
+use rapier3d::na::{Matrix6, Vector6};
+use std::f64::consts::PI;
+
+/// What the solver must match.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum IkMode {
+    /// The tip's origin only.
+    Position,
+    /// Origin and orientation.
+    Pose,
+}
+
+/// Tolerances and effort.
+#[derive(Clone, Debug)]
+pub struct IkOptions {
+    /// Position or full pose.
+    pub mode: IkMode,
+    /// Largest accepted distance of the tip from the target, metres.
+    pub pos_tol: f64,
+    /// Largest accepted rotation angle between tip and target, radians
+    /// (ignored in position mode).
+    pub rot_tol: f64,
+    /// Iterations per attempt.
+    pub max_iters: usize,
+    /// Random restarts after the attempt from the seed.
+    pub restarts: usize,
+}
+
+impl Default for IkOptions {
+    fn default() -> Self {
+        IkOptions {
+            mode: IkMode::Pose,
+            pos_tol: 0.01,
+            rot_tol: 0.1,
+            max_iters: 100,
+            restarts: 8,
+        }
+    }
+}
+
+/// A configuration that reaches the target.
+#[derive(Clone, Debug)]
+pub struct IkSolution {
+    /// One value per chain variable, within the limits (unlimited
+    /// rotations in (-pi, pi]).
+    pub q: Vec<f64>,
+    /// Distance of the tip from the target, metres.
+    pub pos_err: f64,
+    /// Rotation angle between tip and target, radians (measured in
+    /// position mode too, but not bounded there).
+    pub rot_err: f64,
+}
+
+/// Work done by a solve (for benchmarks and tuning).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct IkStats {
+    /// Attempts started (1 + restarts used).
+    pub attempts: usize,
+    /// Iterations (Jacobian evaluations) over all attempts.
+    pub iters: usize,
+    /// Forward kinematics evaluations.
+    pub fk: usize,
+}
+
+/// Metres per radian: the weight of orientation error against position.
+const ROT_WEIGHT: f64 = 0.3;
+/// Floor of the damping (m²), keeps `J Jᵀ + λ I` positive definite.
+const LAMBDA_MIN: f64 = 1e-9;
+/// Convergence target relative to the tolerances.
+const TIGHT: f64 = 0.01;
+
+/// Solve for `target` (world frame) starting from `seed` (then random
+/// restarts drawn from `rng` within the limits). Only solutions within
+/// the tolerances and the limits.
+pub fn solve(
+    chain: &Chain,
+    base_world: &Pose,
+    target: &Pose,
+    seed: &[f64],
+    opts: &IkOptions,
+    rng: &mut Rng,
+) -> Option<IkSolution> {
+    solve_with_stats(
+        chain,
+        base_world,
+        target,
+        seed,
+        opts,
+        rng,
+        &mut IkStats::default(),
+    )
+}
+
+/// [`solve`], counting the work into `stats`.
+pub fn solve_with_stats(
+    chain: &Chain,
+    base_world: &Pose,
+    target: &Pose,
+    seed: &[f64],
+    opts: &IkOptions,
+    rng: &mut Rng,
+    stats: &mut IkStats,
+) -> Option<IkSolution> {
+    let n = chain.dof();
+    if !target.t.is_finite() || !target.q.is_finite() {
+        return None;
+    }
+    let (centre, reach) = chain.reach();
+    if base_world.apply(centre).distance(target.t) > reach + opts.pos_tol {
+        return None;
+    }
+    let target = Pose::new(target.t, target.q);
+    let mut w = Work::new(chain, n);
+    for attempt in 0..=opts.restarts {
+        stats.attempts += 1;
+        if attempt == 0 {
+            for k in 0..n {
+                w.q[k] = seed
+                    .get(k)
+                    .copied()
+                    .filter(|v| v.is_finite())
+                    .unwrap_or(0.0);
+            }
+        } else {
+            for k in 0..n {
+                w.q[k] = random_value(chain, k, rng);
+            }
+        }
+        chain.normalize(&mut w.q);
+        if let Some(s) = w.run(chain, base_world, &target, opts, stats) {
+            return Some(s);
+        }
+    }
+    None
+}
+
+/// A value of variable `k` uniform within its limits (an unlimited
+/// rotation within (-pi, pi], an unlimited translation within ±1 m).
+fn random_value(chain: &Chain, k: usize, rng: &mut Rng) -> f64 {
+    let (lo, hi) = (chain.lower[k], chain.upper[k]);
+    let u = rng.float();
+    if lo.is_finite() && hi.is_finite() {
+        lo + (hi - lo) * u
+    } else if chain.continuous[k] {
+        -PI + 2.0 * PI * u
+    } else if lo.is_finite() {
+        lo + u
+    } else if hi.is_finite() {
+        hi - u
+    } else {
+        2.0 * u - 1.0
+    }
+}
+
+/// The rotation vector (axis × angle, angle in [0, pi]) of `q`.
+pub fn rotation_vector(q: DQuat) -> DVec3 {
+    let q = if q.w < 0.0 { -q } else { q };
+    let v = DVec3::new(q.x, q.y, q.z);
+    let s = v.length();
+    if s < 1e-12 {
+        return 2.0 * v;
+    }
+    let angle = 2.0 * s.atan2(q.w);
+    v * (angle / s)
+}
+
+/// Per-solve buffers.
+struct Work {
+    q: Vec<f64>,
+    q_try: Vec<f64>,
+    frames: Vec<(DVec3, DVec3)>,
+    cols: Vec<[f64; 6]>,
+    frozen: Vec<bool>,
+}
+
+/// The weighted error vector, the position error and the rotation angle.
+#[inline]
+fn error(tip: &Pose, target: &Pose, mode: IkMode) -> ([f64; 6], f64, f64) {
+    let dp = target.t - tip.t;
+    let r = rotation_vector(target.q * tip.q.conjugate());
+    let (pe, re) = (dp.length(), r.length());
+    let e = match mode {
+        IkMode::Pose => [
+            dp.x,
+            dp.y,
+            dp.z,
+            ROT_WEIGHT * r.x,
+            ROT_WEIGHT * r.y,
+            ROT_WEIGHT * r.z,
+        ],
+        IkMode::Position => [dp.x, dp.y, dp.z, 0.0, 0.0, 0.0],
+    };
+    (e, pe, re)
+}
+
+#[inline]
+fn half_sq(e: &[f64; 6]) -> f64 {
+    0.5 * e.iter().map(|x| x * x).sum::<f64>()
+}
+
+impl Work {
+    fn new(chain: &Chain, n: usize) -> Work {
+        Work {
+            q: vec![0.0; n],
+            q_try: vec![0.0; n],
+            frames: vec![(DVec3::ZERO, DVec3::ZERO); chain.segs.len()],
+            cols: vec![[0.0; 6]; n],
+            frozen: vec![false; n],
+        }
+    }
+
+    /// One attempt from `self.q`.
+    fn run(
+        &mut self,
+        chain: &Chain,
+        base: &Pose,
+        target: &Pose,
+        opts: &IkOptions,
+        stats: &mut IkStats,
+    ) -> Option<IkSolution> {
+        let n = self.q.len();
+        let pose_mode = opts.mode == IkMode::Pose;
+        let ok = |pe: f64, re: f64, scale: f64| {
+            pe <= opts.pos_tol * scale && (!pose_mode || re <= opts.rot_tol * scale)
+        };
+        let mut tip = chain.frames(base, &self.q, &mut self.frames);
+        stats.fk += 1;
+        let (mut e, mut pe, mut re) = error(&tip, target, opts.mode);
+        let mut big_e = half_sq(&e);
+        let mut c = 1.0;
+        for _ in 0..opts.max_iters {
+            if ok(pe, re, TIGHT) {
+                break;
+            }
+            stats.iters += 1;
+            // The Jacobian, one column per variable (mimic segments add into
+            // their source's column).
+            for col in self.cols.iter_mut() {
+                *col = [0.0; 6];
+            }
+            for (s, &(o, a)) in chain.segs.iter().zip(&self.frames) {
+                let col = &mut self.cols[s.var];
+                let (lin, ang) = if s.prismatic {
+                    (a, DVec3::ZERO)
+                } else {
+                    (a.cross(tip.t - o), a)
+                };
+                let m = s.mult;
+                col[0] += m * lin.x;
+                col[1] += m * lin.y;
+                col[2] += m * lin.z;
+                if pose_mode {
+                    col[3] += m * ROT_WEIGHT * ang.x;
+                    col[4] += m * ROT_WEIGHT * ang.y;
+                    col[5] += m * ROT_WEIGHT * ang.z;
+                }
+            }
+            self.frozen.iter_mut().for_each(|f| *f = false);
+            let mut accepted = false;
+            // Damping retries: a rejected step is retried with more damping.
+            for _ in 0..8 {
+                let lambda = c * big_e + LAMBDA_MIN;
+                // Active set: recompute once with the joints frozen that sit
+                // at a limit and would be pushed beyond it.
+                let mut dq_ok = false;
+                for _ in 0..3 {
+                    let mut a = Matrix6::<f64>::identity() * lambda;
+                    for (k, col) in self.cols.iter().enumerate() {
+                        if self.frozen[k] {
+                            continue;
+                        }
+                        let v = Vector6::from_column_slice(col);
+                        a += v * v.transpose();
+                    }
+                    let Some(ch) = a.cholesky() else { break };
+                    let y = ch.solve(&Vector6::from_column_slice(&e));
+                    let mut newly = false;
+                    for k in 0..n {
+                        let dq = if self.frozen[k] {
+                            0.0
+                        } else {
+                            Vector6::from_column_slice(&self.cols[k]).dot(&y)
+                        };
+                        let v = self.q[k] + dq;
+                        if !chain.continuous[k]
+                            && ((v < chain.lower[k] && self.q[k] <= chain.lower[k] + 1e-9)
+                                || (v > chain.upper[k] && self.q[k] >= chain.upper[k] - 1e-9))
+                        {
+                            self.frozen[k] = true;
+                            newly = true;
+                        }
+                        self.q_try[k] = v;
+                    }
+                    dq_ok = true;
+                    if !newly {
+                        break;
+                    }
+                }
+                if !dq_ok {
+                    break;
+                }
+                chain.normalize(&mut self.q_try);
+                let t = chain.frames(base, &self.q_try, &mut self.frames);
+                stats.fk += 1;
+                let (e2, pe2, re2) = error(&t, target, opts.mode);
+                let big_e2 = half_sq(&e2);
+                if big_e2 < big_e {
+                    std::mem::swap(&mut self.q, &mut self.q_try);
+                    tip = t;
+                    (e, pe, re, big_e) = (e2, pe2, re2, big_e2);
+                    c = (c * 0.5).max(1e-3);
+                    accepted = true;
+                    break;
+                }
+                c *= 4.0;
+            }
+            if !accepted {
+                // Stalled: no damping lowers the error any more.
+                break;
+            }
+        }
+        if ok(pe, re, 1.0) && chain.within_limits(&self.q, 1e-9) {
+            Some(IkSolution {
+                q: self.q.clone(),
+                pos_err: pe,
+                rot_err: re,
+            })
+        } else {
+            None
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kinematics::chain::tests::kb_pr2;
+
+    fn arm() -> Chain {
+        Chain::new(&kb_pr2(), "torso_lift_link", "r_gripper_tool_frame").unwrap()
+    }
+
+    fn random_q(c: &Chain, rng: &mut Rng) -> Vec<f64> {
+        (0..c.dof()).map(|k| random_value(c, k, rng)).collect()
+    }
+
+    /// Success rate over `n` targets from FK of random configurations.
+    fn success_rate(c: &Chain, mode: IkMode, n: usize) -> (usize, IkStats) {
+        let mut gen = Rng::seeded(17);
+        let mut rng = Rng::seeded(5);
+        let base = Pose::from_xyz(-1.0, 0.0, 0.8);
+        let opts = IkOptions {
+            mode,
+            ..IkOptions::default()
+        };
+        let zero = vec![0.0; c.dof()];
+        let mut stats = IkStats::default();
+        let mut ok = 0;
+        for _ in 0..n {
+            let q = random_q(c, &mut gen);
+            let target = c.tip_pose(&base, &q);
+            if let Some(s) = solve_with_stats(c, &base, &target, &zero, &opts, &mut rng, &mut stats)
+            {
+                let got = c.tip_pose(&base, &s.q);
+                assert!(got.distance(&target) <= opts.pos_tol + 1e-12);
+                if mode == IkMode::Pose {
+                    assert!(got.angle_to(&target) <= opts.rot_tol + 1e-9);
+                }
+                assert!(c.within_limits(&s.q, 0.0));
+                for (k, v) in s.q.iter().enumerate() {
+                    if c.continuous[k] {
+                        assert!(*v > -PI && *v <= PI);
+                    }
+                }
+                ok += 1;
+            }
+        }
+        (ok, stats)
+    }
+
+    #[test]
+    fn full_pose_success_rate_is_at_least_99_5_percent() {
+        let c = arm();
+        let n = 1000;
+        let (ok, st) = success_rate(&c, IkMode::Pose, n);
+        println!("full pose: {ok}/{n}, {:?}", st);
+        assert!(ok * 1000 >= n * 995, "{ok}/{n}");
+    }
+
+    #[test]
+    fn position_success_rate_is_at_least_99_5_percent() {
+        let c = arm();
+        let n = 1000;
+        let (ok, st) = success_rate(&c, IkMode::Position, n);
+        println!("position: {ok}/{n}, {:?}", st);
+        assert!(ok * 1000 >= n * 995, "{ok}/{n}");
+    }
+
+    #[test]
+    fn far_targets_are_refused_without_iterating() {
+        let c = arm();
+        let base = Pose::from_xyz(-1.0, 0.0, 0.8);
+        let target = Pose::from_xyz(2.0, 0.0, 0.8);
+        let mut st = IkStats::default();
+        let r = solve_with_stats(
+            &c,
+            &base,
+            &target,
+            &[0.0; 7],
+            &IkOptions::default(),
+            &mut Rng::seeded(1),
+            &mut st,
+        );
+        assert!(r.is_none());
+        assert_eq!(st.iters, 0);
+    }
+
+    #[test]
+    fn solves_are_deterministic_for_a_seed() {
+        let c = arm();
+        let base = Pose::IDENTITY;
+        let mut gen = Rng::seeded(3);
+        let target = c.tip_pose(&base, &random_q(&c, &mut gen));
+        // A bad seed (at the limits) so restarts are likely used.
+        let seed: Vec<f64> = c
+            .upper
+            .iter()
+            .map(|&u| if u.is_finite() { u } else { 3.0 })
+            .collect();
+        let a = solve(
+            &c,
+            &base,
+            &target,
+            &seed,
+            &IkOptions::default(),
+            &mut Rng::seeded(9),
+        );
+        let b = solve(
+            &c,
+            &base,
+            &target,
+            &seed,
+            &IkOptions::default(),
+            &mut Rng::seeded(9),
+        );
+        assert_eq!(a.map(|s| s.q), b.map(|s| s.q));
+    }
+
+    #[test]
+    fn seed_at_the_answer_returns_it() {
+        let c = arm();
+        let base = Pose::IDENTITY;
+        let q = [-0.3, 0.2, -0.5, -1.0, 0.5, -0.6, 1.0];
+        let target = c.tip_pose(&base, &q);
+        let s = solve(
+            &c,
+            &base,
+            &target,
+            &q,
+            &IkOptions::default(),
+            &mut Rng::seeded(1),
+        )
+        .unwrap();
+        assert_eq!(s.q, q.to_vec());
+        assert!(s.pos_err < 1e-12);
+    }
+
+    #[test]
+    fn reachable_position_with_impossible_orientation_fails_in_pose_mode_only() {
+        let c = arm();
+        let base = Pose::IDENTITY;
+        // At q = 0 the arm is stretched straight forward: that tip position
+        // is reached only stretched, so with the gripper turned to point
+        // back at the robot it cannot be reached as a pose.
+        let straight = c.tip_pose(&base, &[0.0; 7]);
+        let t = Pose::new(straight.t, straight.q * DQuat::from_rotation_z(PI));
+        let opts = IkOptions::default();
+        let pose = solve(&c, &base, &t, &[0.0; 7], &opts, &mut Rng::seeded(2));
+        let pos = solve(
+            &c,
+            &base,
+            &t,
+            &[0.0; 7],
+            &IkOptions {
+                mode: IkMode::Position,
+                ..opts
+            },
+            &mut Rng::seeded(2),
+        );
+        assert!(pose.is_none());
+        assert!(pos.is_some());
+    }
+
+    #[test]
+    fn rotation_vector_of_known_rotations() {
+        let r = rotation_vector(DQuat::from_rotation_y(0.7));
+        assert!((r - DVec3::new(0.0, 0.7, 0.0)).length() < 1e-12);
+        let r = rotation_vector(-DQuat::from_rotation_x(-2.5));
+        assert!((r - DVec3::new(-2.5, 0.0, 0.0)).length() < 1e-12);
+        assert_eq!(rotation_vector(DQuat::IDENTITY), DVec3::ZERO);
+    }
+}
