@@ -75,6 +75,27 @@ impl Segment {
         self.mult * q[self.var] + self.offset
     }
 
+    /// Move the frame `(t, r)` through this segment at values `q`: the
+    /// constant transform, then the joint's motion; the joint's world origin
+    /// and axis. The hot loop of IK: no normalisation per step (the drift of
+    /// a few quaternion products is at rounding level, and the tip is
+    /// normalised once).
+    #[inline]
+    pub(crate) fn advance(&self, t: &mut DVec3, r: &mut DQuat, q: &[f64]) -> (DVec3, DVec3) {
+        *t += *r * self.pre.t;
+        *r *= self.pre.q;
+        let axis = *r * self.axis;
+        let origin = *t;
+        let v = self.value(q);
+        if self.prismatic {
+            *t += axis * v;
+        } else {
+            let (sn, cs) = (0.5 * v).sin_cos();
+            *r *= DQuat::from_xyzw(self.axis.x * sn, self.axis.y * sn, self.axis.z * sn, cs);
+        }
+        (origin, axis)
+    }
+
     #[inline]
     pub(crate) fn motion(&self, v: f64) -> Pose {
         if self.prismatic {
@@ -283,11 +304,11 @@ impl Chain {
     /// Forward kinematics: the world pose of the tip (with its offset) for
     /// the base link at `base_world` and chain values `q`.
     pub fn tip_pose(&self, base_world: &Pose, q: &[f64]) -> Pose {
-        let mut p = *base_world;
+        let (mut t, mut r) = (base_world.t, base_world.q);
         for s in &self.segs {
-            p = p.compose(&s.pre).compose(&s.motion(s.value(q)));
+            s.advance(&mut t, &mut r, q);
         }
-        p.compose(&self.tail)
+        Pose::new(t + r * self.tail.t, r * self.tail.q)
     }
 
     /// Clamp `q` into the limits and wrap the unlimited rotations.
@@ -340,13 +361,11 @@ impl Chain {
         q: &[f64],
         frames: &mut [(DVec3, DVec3)],
     ) -> Pose {
-        let mut p = *base_world;
+        let (mut t, mut r) = (base_world.t, base_world.q);
         for (s, f) in self.segs.iter().zip(frames.iter_mut()) {
-            p = p.compose(&s.pre);
-            *f = (p.t, p.q * s.axis);
-            p = p.compose(&s.motion(s.value(q)));
+            *f = s.advance(&mut t, &mut r, q);
         }
-        p.compose(&self.tail)
+        Pose::new(t + r * self.tail.t, r * self.tail.q)
     }
 }
 
