@@ -247,6 +247,16 @@ fn error(tip: &Pose, target: &Pose, mode: IkMode) -> ([f64; 6], f64, f64) {
     (e, pe, re)
 }
 
+/// `a += c cᵀ`.
+#[inline]
+fn add_outer(a: &mut Matrix6<f64>, c: &[f64; 6]) {
+    for j in 0..6 {
+        for i in 0..6 {
+            a[(i, j)] += c[i] * c[j];
+        }
+    }
+}
+
 #[inline]
 fn half_sq(e: &[f64; 6]) -> f64 {
     0.5 * e.iter().map(|x| x * x).sum::<f64>()
@@ -312,21 +322,28 @@ impl Work {
                 }
             }
             self.frozen.iter_mut().for_each(|f| *f = false);
+            let mut jjt_stale = true;
+            let mut jjt = Matrix6::<f64>::zeros();
             let mut accepted = false;
             // Damping retries: a rejected step is retried with more damping.
             for _ in 0..8 {
                 let lambda = c * big_e + LAMBDA_MIN;
-                // Active set: recompute once with the joints frozen that sit
-                // at a limit and would be pushed beyond it.
+                // Active set: recompute with the joints frozen that sit at a
+                // limit and would be pushed beyond it.
                 let mut dq_ok = false;
                 for _ in 0..3 {
-                    let mut a = Matrix6::<f64>::identity() * lambda;
-                    for (k, col) in self.cols.iter().enumerate() {
-                        if self.frozen[k] {
-                            continue;
+                    if jjt_stale {
+                        jjt = Matrix6::zeros();
+                        for (k, col) in self.cols.iter().enumerate() {
+                            if !self.frozen[k] {
+                                add_outer(&mut jjt, col);
+                            }
                         }
-                        let v = Vector6::from_column_slice(col);
-                        a += v * v.transpose();
+                        jjt_stale = false;
+                    }
+                    let mut a = jjt;
+                    for i in 0..6 {
+                        a[(i, i)] += lambda;
                     }
                     let Some(ch) = a.cholesky() else { break };
                     let y = ch.solve(&Vector6::from_column_slice(&e));
@@ -351,6 +368,7 @@ impl Work {
                     if !newly {
                         break;
                     }
+                    jjt_stale = true;
                 }
                 if !dq_ok {
                     break;
