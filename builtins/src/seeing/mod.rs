@@ -13,6 +13,7 @@
 pub mod camera;
 pub mod gpu;
 pub mod image;
+pub mod raycast;
 pub mod scene;
 
 use camera::Camera;

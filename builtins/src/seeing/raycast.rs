@@ -1,0 +1,402 @@
+//! The CPU id renderer: one ray through the centre of each pixel, cast
+//! against the scene's parry shapes over a BVH of their parts.
+//!
+//! Every part of every item gets a leaf in a parry [`Bvh`] (its world
+//! AABB), so a ray visits only the parts whose boxes it crosses, nearest
+//! first. A ray starts on the near plane (geometry nearer than `near` is
+//! clipped away, as a rasteriser clips it) and ends on the far plane; it is
+//! cast with `solid = false`, so a ray that starts inside a body sees that
+//! body's inside faces (no culling, as the GPU back end draws both faces).
+//! Rows are shared out between threads with rayon; each pixel depends only
+//! on the scene and the camera, so any number of threads gives the same
+//! image.
+
+use super::camera::Camera;
+use super::image::{IdImage, PixelRect, BACKGROUND};
+use super::scene::Scene;
+use super::IdRenderer;
+use rapier3d::glamx::{DVec3, Pose3, Vec3};
+use rapier3d::parry::partitioning::{Bvh, BvhBuildStrategy};
+use rapier3d::parry::query::Ray;
+use rapier3d::parry::shape::SharedShape;
+use rayon::prelude::*;
+use std::cell::Cell as StdCell;
+
+/// The CPU ray caster (stateless: every call builds its BVH, which costs
+/// microseconds for a kitchen's few hundred parts).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct CpuRenderer;
+
+/// One part of one item, placed in the world.
+struct Placed {
+    id: u32,
+    pose: Pose3,
+    shape: SharedShape,
+}
+
+/// A scene made ready for ray casting.
+pub struct Prepared {
+    bvh: Bvh,
+    parts: Vec<Placed>,
+}
+
+/// What a ray hits.
+#[derive(Clone, Copy, Debug)]
+pub struct Hit {
+    /// The item's id (index + 1).
+    pub id: u32,
+    /// Depth along the optical axis, metres.
+    pub depth: f32,
+    /// Index of the part (into the prepared scene).
+    part: usize,
+    /// Distance along the unit ray from its start, metres.
+    toi: f32,
+}
+
+impl Prepared {
+    /// Place every part of `scene` and build the BVH over their boxes.
+    pub fn new(scene: &Scene) -> Prepared {
+        let mut parts = Vec::new();
+        for (k, it) in scene.items.iter().enumerate() {
+            for p in &it.geometry.parts {
+                parts.push(Placed {
+                    id: k as u32 + 1,
+                    pose: it.pose.compose(&p.local).to_f32(),
+                    shape: p.shape.clone(),
+                });
+            }
+        }
+        let boxes: Vec<_> = parts
+            .iter()
+            .map(|p| p.shape.compute_aabb(&p.pose))
+            .collect();
+        let bvh = Bvh::from_leaves(BvhBuildStrategy::Binned, &boxes);
+        Prepared { bvh, parts }
+    }
+
+    /// The ray of pixel `(u, v)`: a unit ray starting on the near plane,
+    /// its length to the far plane, and metres of depth per metre along it.
+    fn ray(cam: &Camera, u: u32, v: u32) -> (Ray, f32, f64) {
+        let d = cam.dir_cam(u as f64 + 0.5, v as f64 + 0.5);
+        let len = d.length();
+        let dw: DVec3 = cam.pose.q * d;
+        let start = cam.pose.t + dw * cam.near;
+        let dir = dw / len;
+        let ray = Ray::new(
+            Vec3::new(start.x as f32, start.y as f32, start.z as f32),
+            Vec3::new(dir.x as f32, dir.y as f32, dir.z as f32),
+        );
+        (ray, ((cam.far - cam.near) * len) as f32, 1.0 / len)
+    }
+
+    /// The nearest hit of pixel `(u, v)` with depth in `[near, far]`; an
+    /// exact tie between two parts goes to the lower id wherever the
+    /// traversal meets both.
+    pub fn cast(&self, cam: &Camera, u: u32, v: u32) -> Option<Hit> {
+        if self.parts.is_empty() {
+            return None;
+        }
+        let (ray, max, per_m) = Prepared::ray(cam, u, v);
+        let best: StdCell<Option<(f32, u32, usize)>> = StdCell::new(None);
+        self.bvh.cast_ray(&ray, max, |leaf, so_far| {
+            let p = self.parts.get(leaf as usize)?;
+            let t = p.shape.cast_ray(&p.pose, &ray, so_far, false)?;
+            let better = match best.get() {
+                None => true,
+                Some((bt, bid, _)) => t < bt || (t == bt && p.id < bid),
+            };
+            if better {
+                best.set(Some((t, p.id, leaf as usize)));
+            }
+            Some(t)
+        });
+        best.get().map(|(toi, id, part)| Hit {
+            id,
+            depth: (cam.near + toi as f64 * per_m) as f32,
+            part,
+            toi,
+        })
+    }
+
+    /// The world normal at a hit, turned to face the camera.
+    pub fn normal(&self, cam: &Camera, u: u32, v: u32, h: &Hit) -> Vec3 {
+        let (ray, _, _) = Prepared::ray(cam, u, v);
+        let p = &self.parts[h.part];
+        let n = p
+            .shape
+            .cast_ray_and_get_normal(&p.pose, &ray, h.toi + 1e-3, false)
+            .map(|i| i.normal)
+            .unwrap_or(-ray.dir);
+        if n.dot(ray.dir) > 0.0 {
+            -n
+        } else {
+            n
+        }
+    }
+}
+
+/// The rows of `window` (the whole image without one), clamped.
+fn rect(cam: &Camera, window: Option<PixelRect>) -> PixelRect {
+    let full = PixelRect {
+        x0: 0,
+        y0: 0,
+        x1: cam.width,
+        y1: cam.height,
+    };
+    match window {
+        None => full,
+        Some(w) => PixelRect {
+            x0: w.x0.min(cam.width),
+            y0: w.y0.min(cam.height),
+            x1: w.x1.min(cam.width),
+            y1: w.y1.min(cam.height),
+        },
+    }
+}
+
+impl CpuRenderer {
+    /// Render the ids of an already prepared scene.
+    pub fn render_prepared(
+        &self,
+        prep: &Prepared,
+        cam: &Camera,
+        window: Option<PixelRect>,
+    ) -> IdImage {
+        let mut img = IdImage::new(cam.width, cam.height);
+        let r = rect(cam, window);
+        if r.is_empty() {
+            return img;
+        }
+        let w = cam.width as usize;
+        let (y0, y1) = (r.y0 as usize, r.y1 as usize);
+        img.ids[y0 * w..y1 * w]
+            .par_chunks_mut(w)
+            .zip(img.depth[y0 * w..y1 * w].par_chunks_mut(w))
+            .enumerate()
+            .for_each(|(k, (ids, depth))| {
+                let v = (y0 + k) as u32;
+                for u in r.x0..r.x1 {
+                    if let Some(h) = prep.cast(cam, u, v) {
+                        ids[u as usize] = h.id;
+                        depth[u as usize] = h.depth;
+                    }
+                }
+            });
+        img
+    }
+
+    /// A picture for people: each item's colour, shaded by how squarely
+    /// its surface faces the camera (a head light) plus a light from
+    /// above; RGB bytes, row-major from the top-left; background light grey.
+    pub fn render_color(&self, scene: &Scene, cam: &Camera) -> Vec<[u8; 3]> {
+        let prep = Prepared::new(scene);
+        let (w, h) = (cam.width as usize, cam.height as usize);
+        let mut px = vec![[0u8; 3]; w * h];
+        let up = Vec3::new(0.3, 0.2, 1.0).normalize();
+        px.par_chunks_mut(w.max(1))
+            .enumerate()
+            .for_each(|(v, row)| {
+                for (u, out) in row.iter_mut().enumerate() {
+                    let (u, v) = (u as u32, v as u32);
+                    *out = match prep.cast(cam, u, v) {
+                        None => [205, 215, 225],
+                        Some(hit) if hit.id == BACKGROUND => [205, 215, 225],
+                        Some(hit) => {
+                            let n = prep.normal(cam, u, v, &hit);
+                            let (ray, _, _) = Prepared::ray(cam, u, v);
+                            let head = (-n.dot(ray.dir)).clamp(0.0, 1.0) as f64;
+                            let sky = n.dot(up).max(0.0) as f64;
+                            let s = 0.25 + 0.5 * head + 0.25 * sky;
+                            let c = scene.items[hit.id as usize - 1].color;
+                            let b = |x: f64| (x * s * 255.0).round().clamp(0.0, 255.0) as u8;
+                            [b(c[0]), b(c[1]), b(c[2])]
+                        }
+                    };
+                }
+            });
+        px
+    }
+}
+
+impl IdRenderer for CpuRenderer {
+    fn render_ids(&mut self, scene: &Scene, cam: &Camera, window: Option<PixelRect>) -> IdImage {
+        let prep = Prepared::new(scene);
+        self.render_prepared(&prep, cam, window)
+    }
+
+    fn name(&self) -> &'static str {
+        "cpu"
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::pose::Pose;
+    use crate::seeing::camera::looking_at;
+    use crate::seeing::scene::RenderItem;
+    use crate::world::shapes::{primitive_part, Geometry, ShapeSpec};
+    use crate::world::BodyId;
+    use std::sync::Arc;
+
+    fn item(spec: ShapeSpec, at: DVec3, k: usize) -> RenderItem {
+        let part = primitive_part(&spec, &Pose::IDENTITY).expect("a primitive");
+        RenderItem {
+            body: BodyId::Object(k),
+            geometry: Arc::new(Geometry::new(vec![part])),
+            pose: Pose::new(at, Default::default()),
+            color: [0.5, 0.5, 0.5],
+        }
+    }
+
+    fn cam(pose: Pose) -> Camera {
+        Camera {
+            pose,
+            width: 320,
+            height: 200,
+            vfov: 50f64.to_radians(),
+            near: 0.1,
+            far: 10.0,
+        }
+    }
+
+    /// A camera at the origin looking along +x (image right is -y, down -z).
+    fn along_x() -> Camera {
+        cam(looking_at(DVec3::ZERO, DVec3::X))
+    }
+
+    #[test]
+    fn a_box_covers_its_projected_rectangle() {
+        // A 0.2 x 0.4 (y) x 0.3 (z) box whose front face is 2 m ahead.
+        let s = Scene {
+            items: vec![item(
+                ShapeSpec::Box(0.2, 0.4, 0.3),
+                DVec3::new(2.1, 0.0, 0.0),
+                0,
+            )],
+        };
+        let c = along_x();
+        let img = CpuRenderer.render_ids(&s, &c, None);
+        let f = c.focal();
+        // The front face spans 0.4 x 0.3 m at depth 2 (the sides are not
+        // seen from the axis).
+        let expect = (0.4 * f / 2.0) * (0.3 * f / 2.0);
+        let n = img.count(1) as f64;
+        let border = 2.0 * (0.4 * f / 2.0 + 0.3 * f / 2.0) + 4.0;
+        assert!((n - expect).abs() <= border, "{n} vs {expect}");
+        // Its depth is the front face's.
+        let d = img.depth[100 * 320 + 160];
+        assert!((d - 2.0).abs() < 1e-4, "{d}");
+        assert_eq!(img.id(0, 0), BACKGROUND);
+    }
+
+    #[test]
+    fn a_window_equals_the_full_render_inside_it() {
+        let s = Scene {
+            items: vec![
+                item(ShapeSpec::Box(0.2, 0.4, 0.3), DVec3::new(2.1, 0.1, 0.0), 0),
+                item(ShapeSpec::Sphere(0.2), DVec3::new(1.5, -0.1, 0.1), 1),
+                item(ShapeSpec::Cylinder(0.1, 0.5), DVec3::new(3.0, 0.3, -0.2), 2),
+            ],
+        };
+        let c = along_x();
+        let full = CpuRenderer.render_ids(&s, &c, None);
+        let win = PixelRect {
+            x0: 100,
+            y0: 60,
+            x1: 210,
+            y1: 150,
+        };
+        let part = CpuRenderer.render_ids(&s, &c, Some(win));
+        for v in 0..200 {
+            for u in 0..320 {
+                let k = v as usize * 320 + u as usize;
+                if win.contains(u, v) {
+                    assert_eq!(part.ids[k], full.ids[k]);
+                    assert_eq!(part.depth[k], full.depth[k]);
+                } else {
+                    assert_eq!(part.ids[k], BACKGROUND);
+                }
+            }
+        }
+        assert!(full.count(2) > 0 && full.count(3) > 0);
+    }
+
+    #[test]
+    fn threads_give_identical_images() {
+        let s = Scene {
+            items: (0..12)
+                .map(|k| {
+                    let a = k as f64 * 0.5;
+                    item(
+                        ShapeSpec::Sphere(0.1 + 0.01 * k as f64),
+                        DVec3::new(2.0 + a.cos(), a.sin(), 0.1 * a.cos()),
+                        k,
+                    )
+                })
+                .collect(),
+        };
+        let c = along_x();
+        let one = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .expect("a pool")
+            .install(|| CpuRenderer.render_ids(&s, &c, None));
+        let two = rayon::ThreadPoolBuilder::new()
+            .num_threads(3)
+            .build()
+            .expect("a pool")
+            .install(|| CpuRenderer.render_ids(&s, &c, None));
+        assert_eq!(one, two);
+        assert!(one.counts().len() >= 10);
+    }
+
+    #[test]
+    fn the_near_plane_clips_and_the_inside_is_seen() {
+        // A 1 m box around the camera: every ray starts inside it and sees
+        // its far inside face, 0.5 m ahead on the axis.
+        let s = Scene {
+            items: vec![item(ShapeSpec::Box(1.0, 1.0, 1.0), DVec3::ZERO, 0)],
+        };
+        let c = along_x();
+        let img = CpuRenderer.render_ids(&s, &c, None);
+        assert_eq!(img.count(1), 320 * 200);
+        assert!((img.depth[100 * 320 + 160] - 0.5).abs() < 1e-3);
+        // Beyond far, or behind the camera: nothing.
+        let far = Scene {
+            items: vec![item(ShapeSpec::Sphere(0.5), DVec3::new(12.0, 0.0, 0.0), 0)],
+        };
+        assert_eq!(CpuRenderer.render_ids(&far, &c, None).count(1), 0);
+        let behind = Scene {
+            items: vec![item(ShapeSpec::Sphere(0.5), DVec3::new(-2.0, 0.0, 0.0), 0)],
+        };
+        assert_eq!(CpuRenderer.render_ids(&behind, &c, None).count(1), 0);
+    }
+
+    #[test]
+    fn the_nearer_body_wins() {
+        let s = Scene {
+            items: vec![
+                item(ShapeSpec::Box(0.1, 2.0, 2.0), DVec3::new(3.0, 0.0, 0.0), 0),
+                item(ShapeSpec::Sphere(0.2), DVec3::new(2.0, 0.0, 0.0), 1),
+            ],
+        };
+        let img = CpuRenderer.render_ids(&s, &along_x(), None);
+        assert_eq!(img.id(160, 100), 2);
+        assert_eq!(img.id(160, 60), 1);
+    }
+
+    #[test]
+    fn colour_pictures_shade_the_item_colour() {
+        let mut it = item(ShapeSpec::Sphere(0.3), DVec3::new(2.0, 0.0, 0.0), 0);
+        it.color = [1.0, 0.0, 0.0];
+        let s = Scene { items: vec![it] };
+        let px = CpuRenderer.render_color(&s, &along_x());
+        let centre = px[100 * 320 + 160];
+        assert!(
+            centre[0] > 150 && centre[1] == 0 && centre[2] == 0,
+            "{centre:?}"
+        );
+        assert_eq!(px[0], [205, 215, 225]);
+    }
+}
