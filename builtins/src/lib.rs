@@ -40,15 +40,22 @@ pub const WORLD: &[Builtin] = &[Builtin {
 
 /// The Prolog part of the world library (name, source), to be consulted
 /// after the interpreter's prelude.
-pub const PRELUDE: &[(&str, &str)] = &[(
-    "builtins/prelude/world.pl",
-    include_str!("../prelude/world.pl"),
-)];
+pub const PRELUDE: &[(&str, &str)] = &[
+    (
+        "builtins/prelude/world.pl",
+        include_str!("../prelude/world.pl"),
+    ),
+    (
+        "builtins/prelude/seeing.pl",
+        include_str!("../prelude/seeing.pl"),
+    ),
+];
 
 /// Register every predicate of this crate.
 pub fn register(db: &Database) {
     db.register(WORLD);
     db.register(predicates::WORLD_PREDICATES);
+    db.register(seeing::predicates::SEEING_PREDICATES);
 }
 
 /// Consult [`PRELUDE`] as library predicates (call after the interpreter's

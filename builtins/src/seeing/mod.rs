@@ -10,11 +10,14 @@
 //! implement it and must agree within a few border pixels: a ray caster on
 //! the CPU over parry's shapes, and a rasteriser on the GPU with wgpu.
 
+pub mod backend;
 pub mod camera;
 pub mod gpu;
 pub mod image;
+pub mod predicates;
 pub mod raycast;
 pub mod scene;
+pub mod visibility;
 
 use camera::Camera;
 use image::{IdImage, PixelRect};

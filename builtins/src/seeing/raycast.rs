@@ -32,6 +32,11 @@ struct Placed {
     id: u32,
     pose: Pose3,
     shape: SharedShape,
+    /// `(half height, radius)` of a cylinder, cast analytically: parry
+    /// casts cylinders by GJK, whose hits near the rim land millimetres
+    /// outside the shape (a cup's side seen through the counter it
+    /// stands on).
+    cylinder: Option<(f32, f32)>,
 }
 
 /// A scene made ready for ray casting.
@@ -63,6 +68,7 @@ impl Prepared {
                     id: k as u32 + 1,
                     pose: it.pose.compose(&p.local).to_f32(),
                     shape: p.shape.clone(),
+                    cylinder: p.shape.as_cylinder().map(|c| (c.half_height, c.radius)),
                 });
             }
         }
@@ -100,7 +106,7 @@ impl Prepared {
         let best: StdCell<Option<(f32, u32, usize)>> = StdCell::new(None);
         self.bvh.cast_ray(&ray, max, |leaf, so_far| {
             let p = self.parts.get(leaf as usize)?;
-            let t = p.shape.cast_ray(&p.pose, &ray, so_far, false)?;
+            let t = p.cast(&ray, so_far)?;
             let better = match best.get() {
                 None => true,
                 Some((bt, bid, _)) => t < bt || (t == bt && p.id < bid),
@@ -122,17 +128,79 @@ impl Prepared {
     pub fn normal(&self, cam: &Camera, u: u32, v: u32, h: &Hit) -> Vec3 {
         let (ray, _, _) = Prepared::ray(cam, u, v);
         let p = &self.parts[h.part];
-        let n = p
-            .shape
-            .cast_ray_and_get_normal(&p.pose, &ray, h.toi + 1e-3, false)
-            .map(|i| i.normal)
-            .unwrap_or(-ray.dir);
+        let n = match p.cylinder {
+            Some((hh, r)) => {
+                let q = p.pose.inverse_transform_point(ray.point_at(h.toi));
+                let local = if q.y.abs() >= hh * (1.0 - 1e-4) && q.x * q.x + q.z * q.z < r * r {
+                    Vec3::new(0.0, q.y.signum(), 0.0)
+                } else {
+                    Vec3::new(q.x, 0.0, q.z).normalize_or_zero()
+                };
+                p.pose.transform_vector(local)
+            }
+            None => p
+                .shape
+                .cast_ray_and_get_normal(&p.pose, &ray, h.toi + 1e-3, false)
+                .map(|i| i.normal)
+                .unwrap_or(-ray.dir),
+        };
         if n.dot(ray.dir) > 0.0 {
             -n
         } else {
             n
         }
     }
+}
+
+impl Placed {
+    /// The first crossing of the part's surface along `ray` within `max`.
+    fn cast(&self, ray: &Ray, max: f32) -> Option<f32> {
+        match self.cylinder {
+            Some((h, r)) => {
+                let o = self.pose.inverse_transform_point(ray.origin);
+                let d = self.pose.inverse_transform_vector(ray.dir);
+                cylinder_toi(o, d, h, r, max)
+            }
+            None => self.shape.cast_ray(&self.pose, ray, max, false),
+        }
+    }
+}
+
+/// The first `t` in `[0, max]` where `o + t d` crosses the surface of the
+/// cylinder about y with half height `h` and radius `r` (side or caps).
+pub fn cylinder_toi(o: Vec3, d: Vec3, h: f32, r: f32, max: f32) -> Option<f32> {
+    let mut best: Option<f32> = None;
+    let mut take = |t: f32| {
+        if (0.0..=max).contains(&t) && best.is_none_or(|b| t < b) {
+            best = Some(t);
+        }
+    };
+    // The side: (ox + t dx)^2 + (oz + t dz)^2 = r^2 with |y| <= h.
+    let a = d.x * d.x + d.z * d.z;
+    if a > 1e-12 {
+        let b = o.x * d.x + o.z * d.z;
+        let c = o.x * o.x + o.z * o.z - r * r;
+        let disc = b * b - a * c;
+        if disc >= 0.0 {
+            let s = disc.sqrt();
+            for t in [(-b - s) / a, (-b + s) / a] {
+                if (o.y + t * d.y).abs() <= h {
+                    take(t);
+                }
+            }
+        }
+    }
+    // The caps: y = +-h with x^2 + z^2 <= r^2.
+    if d.y.abs() > 1e-12 {
+        for y in [-h, h] {
+            let t = (y - o.y) / d.y;
+            let (x, z) = (o.x + t * d.x, o.z + t * d.z);
+            if x * x + z * z <= r * r {
+                take(t);
+            }
+        }
+    }
+    best
 }
 
 /// The rows of `window` (the whole image without one), clamped.
@@ -398,5 +466,30 @@ mod tests {
             "{centre:?}"
         );
         assert_eq!(px[0], [205, 215, 225]);
+    }
+
+    #[test]
+    fn cylinders_are_cast_exactly() {
+        // A ray passing 3 mm under the bottom misses; one 1 mm over the
+        // bottom hits the side where it is.
+        let (h, r) = (0.05f32, 0.04f32);
+        let d = Vec3::new(1.0, -0.1469, 0.0).normalize();
+        for (dy, hit) in [(-0.053f32, false), (-0.049, true)] {
+            // o + t d reaches the side (x = -0.01744 at z = 0.036) at y = dy.
+            let side = -(r * r - 0.036f32 * 0.036).sqrt();
+            let o = Vec3::new(-0.7, dy - (side + 0.7) / d.x * d.y, 0.036);
+            let t = cylinder_toi(o, d, h, r, 10.0);
+            assert_eq!(t.is_some(), hit, "{dy}");
+            if let Some(t) = t {
+                let p = o + d * t;
+                assert!((p.x * p.x + p.z * p.z).sqrt() - r < 1e-5 && p.y.abs() <= h);
+            }
+        }
+        // From inside, the exit; from above, the top cap.
+        let t = cylinder_toi(Vec3::ZERO, Vec3::X, h, r, 10.0).expect("a hit");
+        assert!((t - r).abs() < 1e-6);
+        let t = cylinder_toi(Vec3::new(0.0, 1.0, 0.0), -Vec3::Y, h, r, 10.0).expect("a hit");
+        assert!((t - (1.0 - h)).abs() < 1e-6);
+        assert!(cylinder_toi(Vec3::new(0.0, 1.0, 0.0), -Vec3::Y, h, r, 0.5).is_none());
     }
 }

@@ -33,9 +33,10 @@ impl Default for PhysicsFlags {
         PhysicsFlags {
             stable_time: 0.5,
             visibility_threshold: 0.9,
-            // CRAM renders 320x200 with a 50 degree vertical field of view.
-            camera: (320, 200, 50f64.to_radians(), 0.01, 10.0),
-            renderer: "cpu",
+            // CRAM renders 320x200 with a 50 degree vertical field of
+            // view, clipped at 0.1 and 10 m.
+            camera: (320, 200, 50f64.to_radians(), 0.1, 10.0),
+            renderer: "auto",
             max_location_samples: 50,
             contact_tolerance: 0.001,
         }

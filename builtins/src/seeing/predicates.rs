@@ -1,0 +1,389 @@
+//! The seeing predicates of predicates.md sections 2 and 3: `visible/2,3`,
+//! `visibility/3,4`, `occluding/3,4` (written in `prelude/seeing.pl` over
+//! the list-returning natives here), `render_png/3` and `render_ids_png/3`.
+//!
+//! A camera argument is a pose (the optical frame: z forward, x right, y
+//! down), a robot (its camera link: a `camera_link(Robot, Link)` fact, else
+//! the first of the PR2's usual optical frames it has, else any link whose
+//! name ends in `_optical_frame`), or `link(Model, Link)` (that link's frame
+//! as the optical frame). The intrinsics come from the `camera` flag, the
+//! back end from the `renderer` flag.
+
+use super::backend;
+use super::camera::Camera;
+use super::image::{IdImage, BACKGROUND};
+use super::raycast::CpuRenderer;
+use super::scene::Scene;
+use super::visibility::{self, SeeingCache};
+use super::IdRenderer;
+use crate::pose::Pose;
+use crate::predicates::{body_target, ctx, with_world_ref, ws};
+use crate::terms::{self, text};
+use crate::world::{BodyId, Target, World};
+use envision_interpreter::machine::database::NativeFn::Det;
+use envision_interpreter::{atoms, Atom, Builtin, Cell, Machine, PResult, PrologError, Store};
+
+/// The optical frames a robot's camera is looked for in, in this order
+/// (after a `camera_link/2` fact), before any `*_optical_frame`.
+pub const CAMERA_LINKS: &[&str] = &[
+    "wide_stereo_optical_frame",
+    "head_mount_kinect_rgb_optical_frame",
+    "narrow_stereo_optical_frame",
+];
+
+/// The link a `camera_link(Robot, Link)` fact names for `robot`.
+fn camera_link_fact(m: &Machine, robot: Atom) -> Option<Atom> {
+    let p = m.db.lookup(Atom::new("camera_link"), 2)?;
+    let clauses = p.clauses.load();
+    for cl in clauses.iter() {
+        let t = &cl.term;
+        let Some((f, 2, b)) = t.functor_of(t.cells[0]) else {
+            continue;
+        };
+        if f.name() != "camera_link" || t.deref(t.cell(b)) != Cell::Atom(robot) {
+            continue;
+        }
+        if let Cell::Atom(l) = t.deref(t.cell(b + 1)) {
+            return Some(l);
+        }
+    }
+    None
+}
+
+/// The camera link of model `k`: its index, or the culprit's error.
+fn robot_camera(m: &Machine, w: &World, k: usize, culprit: Cell) -> PResult<usize> {
+    let md = &w.models[k];
+    if let Some(l) = camera_link_fact(m, md.name) {
+        return match md.def.link_index.get(&l) {
+            Some(&i) => Ok(i),
+            None => Err(PrologError::existence_err("link", Cell::Atom(l))),
+        };
+    }
+    for name in CAMERA_LINKS {
+        if let Some(&i) = md.def.link_index.get(&Atom::new(name)) {
+            return Ok(i);
+        }
+    }
+    md.def
+        .links
+        .iter()
+        .position(|l| l.name.name().ends_with("_optical_frame"))
+        .ok_or_else(|| PrologError::existence_err("camera", culprit))
+}
+
+/// The optical frame a camera argument names in world `w`.
+pub fn camera_pose(m: &Machine, w: &World, c: Cell) -> PResult<Pose> {
+    let t = m.deref(c);
+    match t {
+        Cell::Ref(_) => return Err(PrologError::Instantiation),
+        Cell::Atom(_) => {}
+        _ => match m.heap.functor_of(t) {
+            Some((f, 2, _)) if f.name() == "pose" => return terms::pose(m, t),
+            Some((f, 2, _)) if f.name() == "link" => {}
+            _ => return Err(PrologError::type_err("camera", t)),
+        },
+    }
+    match terms::target(m, w, t) {
+        Ok(Target::Model(k)) => {
+            let l = robot_camera(m, w, k, t)?;
+            Ok(w.models[k].links[l])
+        }
+        Ok(Target::Link(k, l)) => Ok(w.models[k].links[l]),
+        Ok(Target::Object(_)) => Err(PrologError::type_err("camera", t)),
+        Err(PrologError::Existence(..)) => Err(PrologError::existence_err("camera", t)),
+        Err(e) => Err(e),
+    }
+}
+
+/// The camera of the `camera` flag at `pose`.
+fn flag_camera(m: &mut Machine, pose: Pose) -> Camera {
+    let (w, h, vfov, near, far) = ws(m).flags.camera;
+    Camera {
+        pose,
+        width: w.clamp(1, u32::MAX as i64) as u32,
+        height: h.clamp(1, u32::MAX as i64) as u32,
+        vfov,
+        near,
+        far,
+    }
+}
+
+/// Run `f` with the flag's renderer and this engine's cache; no GPU when
+/// the flag says `gpu` is `existence_error(gpu_adapter, Reason)`.
+fn rendering<R>(
+    m: &mut Machine,
+    f: impl FnOnce(&mut dyn IdRenderer, &mut SeeingCache) -> R,
+) -> PResult<R> {
+    let choice = ws(m).flags.renderer;
+    let mut cache = std::mem::take(m.ext::<SeeingCache>());
+    let r = backend::with_renderer(choice, |r| f(r, &mut cache));
+    *m.ext::<SeeingCache>() = cache;
+    r.map_err(|e| PrologError::existence_err("gpu_adapter", Cell::Atom(Atom::new(&e))))
+}
+
+/// The public predicate's arity, passed by the prelude.
+fn arity(m: &Machine, c: Cell) -> u32 {
+    match m.deref(c) {
+        Cell::Int(n) => n as u32,
+        _ => 0,
+    }
+}
+
+/// Reference terms of bodies.
+fn body_terms(m: &mut Machine, w: &World, bodies: &[BodyId]) -> Vec<Cell> {
+    bodies
+        .iter()
+        .map(|&b| terms::target_term(m, w, body_target(b)))
+        .collect()
+}
+
+/// Order bodies as their reference terms sort (standard order: object
+/// atoms alphabetically, then `link(Model, Link)` terms).
+fn sort_as_terms(w: &World, v: &mut [BodyId]) {
+    v.sort_by_key(|&b| match b {
+        BodyId::Object(i) => (0, w.objects[i].name.name().to_string(), String::new()),
+        BodyId::Link(k, l) => (
+            1,
+            w.models[k].name.name().to_string(),
+            w.models[k].def.links[l].name.name().to_string(),
+        ),
+    });
+}
+
+/// What the three relation natives compute.
+#[derive(Clone, Copy)]
+enum Ask {
+    Visible,
+    Fraction,
+    Occluders,
+}
+
+/// `'$visible'(?W, +Camera, ?O, -Os, +Arity)`, `'$visibility'(?W, +Camera,
+/// ?O, -Pairs, +Arity)` and `'$occluding'(?W, +Camera, ?O, ?Occ, -Pairs,
+/// +Arity)` share this: read the world, the camera and O, render, and
+/// build the answer list.
+fn relation(m: &mut Machine, args: &[Cell], ask: Ask, name: &str, a: Cell) -> PResult<bool> {
+    let n = arity(m, a);
+    ctx(m, name, n);
+    let wi = terms::world(m, args[0])?;
+    let o = m.deref(args[2]);
+    let threshold = ws(m).flags.visibility_threshold;
+    let out = args[if let Ask::Occluders = ask { 4 } else { 3 }];
+    let cells = with_world_ref(m, wi, |m, w| -> PResult<Vec<Cell>> {
+        let pose = camera_pose(m, w, args[1])?;
+        let only = match o {
+            Cell::Ref(_) => None,
+            _ => Some(terms::target(m, w, o)?),
+        };
+        if let Ask::Occluders = ask {
+            let occ = m.deref(args[3]);
+            if !matches!(occ, Cell::Ref(_)) {
+                terms::target(m, w, occ)?;
+            }
+        }
+        let cam = flag_camera(m, pose);
+        // (target, its term or None to build, fraction, occluders)
+        let rows = rendering(m, |r, cache| -> Vec<(Target, f64, Vec<BodyId>)> {
+            let targets: Vec<Target> = match (only, &ask) {
+                (Some(t), _) => vec![t],
+                (None, Ask::Occluders) => w.bodies().into_iter().map(body_target).collect(),
+                (None, _) => visibility::seen_bodies(w, &cam, r, cache)
+                    .into_iter()
+                    .map(body_target)
+                    .collect(),
+            };
+            targets
+                .into_iter()
+                .map(|t| match ask {
+                    Ask::Occluders => {
+                        let mut occ = visibility::occluders(w, &cam, t, r, cache);
+                        sort_as_terms(w, &mut occ);
+                        (t, 0.0, occ)
+                    }
+                    _ => (t, visibility::visibility(w, &cam, t, r, cache), Vec::new()),
+                })
+                .collect()
+        })?;
+        let mut cells = Vec::new();
+        for (t, f, occ) in rows {
+            let ot = if only.is_some() {
+                o
+            } else {
+                terms::target_term(m, w, t)
+            };
+            match ask {
+                Ask::Visible => {
+                    if f >= threshold {
+                        cells.push(ot);
+                    }
+                }
+                Ask::Fraction => {
+                    let fc = Cell::Flt(f);
+                    cells.push(m.heap.compound(atoms::MINUS, &[ot, fc]));
+                }
+                Ask::Occluders => {
+                    for c in body_terms(m, w, &occ) {
+                        cells.push(m.heap.compound(atoms::MINUS, &[ot, c]));
+                    }
+                }
+            }
+        }
+        Ok(cells)
+    })?;
+    let l = m.heap.list(&cells);
+    Ok(m.unify(out, l))
+}
+
+fn visible_list(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
+    relation(m, args, Ask::Visible, "visible", args[4])
+}
+
+fn visibility_list(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
+    relation(m, args, Ask::Fraction, "visibility", args[4])
+}
+
+fn occluding_list(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
+    relation(m, args, Ask::Occluders, "occluding", args[5])
+}
+
+/// A flat colour per id: hues spread by the golden ratio; black background.
+pub fn id_color(id: u32) -> [u8; 3] {
+    if id == BACKGROUND {
+        return [0, 0, 0];
+    }
+    let h = (id as f64 * 0.618_033_988_75).fract() * 6.0;
+    let (s, v) = (0.7, 0.95);
+    let c = v * s;
+    let x = c * (1.0 - ((h % 2.0) - 1.0).abs());
+    let (r, g, b) = match h as u32 {
+        0 => (c, x, 0.0),
+        1 => (x, c, 0.0),
+        2 => (0.0, c, x),
+        3 => (0.0, x, c),
+        4 => (x, 0.0, c),
+        _ => (c, 0.0, x),
+    };
+    let mm = v - c;
+    let q = |t: f64| ((t + mm) * 255.0).round() as u8;
+    [q(r), q(g), q(b)]
+}
+
+/// The id image as RGB bytes.
+pub fn id_pixels(img: &IdImage) -> Vec<[u8; 3]> {
+    img.ids.iter().map(|&i| id_color(i)).collect()
+}
+
+/// Write RGB pixels as a PNG file.
+pub fn write_png(path: &str, width: u32, height: u32, px: &[[u8; 3]]) -> Result<(), String> {
+    let f = std::fs::File::create(path).map_err(|e| e.to_string())?;
+    let mut enc = png::Encoder::new(std::io::BufWriter::new(f), width, height);
+    enc.set_color(png::ColorType::Rgb);
+    enc.set_depth(png::BitDepth::Eight);
+    let mut wr = enc.write_header().map_err(|e| e.to_string())?;
+    let data: Vec<u8> = px.iter().flatten().copied().collect();
+    wr.write_image_data(&data).map_err(|e| e.to_string())?;
+    wr.finish().map_err(|e| e.to_string())
+}
+
+/// `render_png/3` and `render_ids_png/3`.
+fn render_file(m: &mut Machine, args: &[Cell], ids: bool) -> PResult<bool> {
+    let wi = terms::world(m, args[0])?;
+    let file = text(m, args[2])?;
+    let px = with_world_ref(m, wi, |m, w| -> PResult<(Camera, Vec<[u8; 3]>)> {
+        let pose = camera_pose(m, w, args[1])?;
+        let cam = flag_camera(m, pose);
+        let scene = Scene::of_world(w);
+        let px = if ids {
+            let img = rendering(m, |r, _| r.render_ids(&scene, &cam, None))?;
+            id_pixels(&img)
+        } else {
+            CpuRenderer.render_color(&scene, &cam)
+        };
+        Ok((cam, px))
+    })?;
+    let (cam, px) = px;
+    match write_png(&file, cam.width, cam.height, &px) {
+        Ok(()) => Ok(true),
+        Err(_) => Err(PrologError::permission_err(
+            "open",
+            "source_sink",
+            m.deref(args[2]),
+        )),
+    }
+}
+
+fn render_png(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
+    render_file(m, args, false)
+}
+
+fn render_ids_png(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
+    render_file(m, args, true)
+}
+
+macro_rules! det {
+    ($name:expr, $arity:expr, $f:expr, $modes:expr, $doc:expr) => {
+        Builtin {
+            name: $name,
+            arity: $arity,
+            func: Det($f),
+            modes: $modes,
+            doc: $doc,
+            iso: false,
+        }
+    };
+}
+
+/// The seeing predicates.
+pub const SEEING_PREDICATES: &[Builtin] = &[
+    det!(
+        "$visible",
+        5,
+        visible_list,
+        "?world, +camera, ?object, -list, +integer",
+        "The objects and links visible from a camera (fraction at or above visibility_threshold)."
+    ),
+    det!(
+        "$visibility",
+        5,
+        visibility_list,
+        "?world, +camera, ?object, -list, +integer",
+        "Object-Fraction pairs seen from a camera."
+    ),
+    det!(
+        "$occluding",
+        6,
+        occluding_list,
+        "?world, +camera, ?object, ?object, -list, +integer",
+        "Object-Occluder pairs seen from a camera."
+    ),
+    det!(
+        "render_png",
+        3,
+        render_png,
+        "?world, +camera, +file",
+        "Write a shaded colour picture of the world seen from a camera (PNG)."
+    ),
+    det!(
+        "render_ids_png",
+        3,
+        render_ids_png,
+        "?world, +camera, +file",
+        "Write the id buffer seen from a camera, one flat colour per body (PNG)."
+    ),
+];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn id_colours_differ_between_neighbours() {
+        let cs: Vec<[u8; 3]> = (0..64).map(id_color).collect();
+        assert_eq!(cs[0], [0, 0, 0]);
+        for i in 1..64 {
+            for j in (i + 1)..64 {
+                assert_ne!(cs[i], cs[j], "{i} {j}");
+            }
+        }
+    }
+}

@@ -1,0 +1,529 @@
+//! CRAM's three renders: visibility and occlusion of a target.
+//!
+//! For a target O (an object, a link, or a whole model, whose pixels are
+//! the union of its bodies' ids):
+//! - the **full render** of the world from the real camera gives O's
+//!   visible pixels;
+//! - the **solo render** of O alone, from the same position but turned to
+//!   look straight at the centre of O's box, gives O's full pixel count;
+//! - the visibility fraction is visible / full (0 when the full count is 0,
+//!   e.g. when O lies beyond `far`), clamped to 1 (an object near the image
+//!   border covers more pixels than on the axis);
+//! - the **occluders** are the other bodies whose ids the full render
+//!   shows where O's solo render from the real camera shows O, nearer than
+//!   O by more than [`depth_tolerance`].
+//!
+//! Only the pixels of O's projected box matter, so every render is
+//! restricted to that window. The full render is kept in a [`SeeingCache`]
+//! keyed on every body's pose and geometry, the camera and the renderer: it
+//! remembers which pixels it has rendered and renders only the missing
+//! ones, so asking about ten objects of one world state costs at most one
+//! full render, spread over the ten windows.
+
+use super::camera::{looking_at, Camera};
+use super::image::{IdImage, PixelRect, BACKGROUND};
+use super::scene::Scene;
+use super::IdRenderer;
+use crate::world::{BodyId, Target, World};
+use rapier3d::glamx::DVec3;
+use std::sync::Arc;
+
+/// How many (world state, camera) full renders an engine keeps.
+pub const CACHE_ENTRIES: usize = 4;
+
+/// What identifies a full render: the renderer, the camera's pose and
+/// intrinsics, and each body with its pose and its geometry (by address;
+/// the entry keeps the geometry alive, so an address is never reused while
+/// it is cached).
+#[derive(Clone, PartialEq, Debug)]
+struct Key {
+    renderer: &'static str,
+    cam: [u64; 12],
+    bodies: Vec<(BodyId, [u64; 7], usize)>,
+}
+
+fn bits(v: &[f64]) -> impl Iterator<Item = u64> + '_ {
+    v.iter().map(|x| x.to_bits())
+}
+
+impl Key {
+    fn of(scene: &Scene, cam: &Camera, renderer: &'static str) -> Key {
+        let p = cam.pose;
+        let mut c = [0u64; 12];
+        let vals = [
+            p.t.x,
+            p.t.y,
+            p.t.z,
+            p.q.x,
+            p.q.y,
+            p.q.z,
+            p.q.w,
+            cam.width as f64,
+            cam.height as f64,
+            cam.vfov,
+            cam.near,
+            cam.far,
+        ];
+        for (slot, b) in c.iter_mut().zip(bits(&vals)) {
+            *slot = b;
+        }
+        let bodies = scene
+            .items
+            .iter()
+            .map(|it| {
+                let q = it.pose;
+                let mut b = [0u64; 7];
+                let v = [q.t.x, q.t.y, q.t.z, q.q.x, q.q.y, q.q.z, q.q.w];
+                for (slot, x) in b.iter_mut().zip(bits(&v)) {
+                    *slot = x;
+                }
+                (it.body, b, Arc::as_ptr(&it.geometry) as usize)
+            })
+            .collect();
+        Key {
+            renderer,
+            cam: c,
+            bodies,
+        }
+    }
+}
+
+struct Entry {
+    key: Key,
+    /// Keeps the geometry of the key alive.
+    _scene: Scene,
+    image: IdImage,
+    done: Vec<bool>,
+}
+
+/// Full renders per (world state, camera), most recently used last; one
+/// per engine (`m.ext`).
+#[derive(Default)]
+pub struct SeeingCache {
+    entries: Vec<Entry>,
+    /// Calls made to a renderer for full-scene pixels (for tests and
+    /// benchmarks: a warm cache makes none).
+    pub full_renders: usize,
+}
+
+impl SeeingCache {
+    /// Forget every render.
+    pub fn clear(&mut self) {
+        self.entries.clear();
+    }
+
+    /// The full render of `scene` from `cam`, complete at least inside
+    /// `win` (pixels outside the windows asked for so far are empty).
+    pub fn full(
+        &mut self,
+        r: &mut dyn IdRenderer,
+        scene: &Scene,
+        cam: &Camera,
+        win: PixelRect,
+    ) -> &IdImage {
+        let key = Key::of(scene, cam, r.name());
+        match self.entries.iter().position(|e| e.key == key) {
+            Some(i) => {
+                let e = self.entries.remove(i);
+                self.entries.push(e);
+            }
+            None => {
+                if self.entries.len() >= CACHE_ENTRIES {
+                    self.entries.remove(0);
+                }
+                let n = cam.width as usize * cam.height as usize;
+                self.entries.push(Entry {
+                    key,
+                    _scene: scene.clone(),
+                    image: IdImage::new(cam.width, cam.height),
+                    done: vec![false; n],
+                });
+            }
+        }
+        let last = self.entries.len() - 1;
+        let e = &mut self.entries[last];
+        let w = cam.width as usize;
+        // The box of the pixels of `win` not rendered yet.
+        let mut miss: Option<PixelRect> = None;
+        for v in win.y0..win.y1 {
+            for u in win.x0..win.x1 {
+                if !e.done[v as usize * w + u as usize] {
+                    let m = miss.get_or_insert(PixelRect {
+                        x0: u,
+                        y0: v,
+                        x1: u + 1,
+                        y1: v + 1,
+                    });
+                    m.x0 = m.x0.min(u);
+                    m.x1 = m.x1.max(u + 1);
+                    m.y1 = v + 1;
+                }
+            }
+        }
+        if let Some(m) = miss {
+            self.full_renders += 1;
+            let img = r.render_ids(scene, cam, Some(m));
+            for v in m.y0..m.y1 {
+                for u in m.x0..m.x1 {
+                    let k = v as usize * w + u as usize;
+                    if !e.done[k] {
+                        e.image.ids[k] = img.ids[k];
+                        e.image.depth[k] = img.depth[k];
+                        e.done[k] = true;
+                    }
+                }
+            }
+        }
+        &e.image
+    }
+}
+
+/// The whole image of `cam`.
+pub fn whole(cam: &Camera) -> PixelRect {
+    PixelRect {
+        x0: 0,
+        y0: 0,
+        x1: cam.width,
+        y1: cam.height,
+    }
+}
+
+/// The pixels where `bodies` can appear in `cam`: their world boxes'
+/// corners projected, a pixel of margin, clamped to the image; the whole
+/// image when a box straddles the near plane; `None` when nothing of them
+/// lies between the near and far planes or inside the image.
+pub fn window_of(cam: &Camera, w: &World, bodies: &[BodyId]) -> Option<PixelRect> {
+    let inv = cam.pose.inverse();
+    let f = cam.focal();
+    let (cx, cy) = (cam.width as f64 / 2.0, cam.height as f64 / 2.0);
+    let (mut x0, mut y0, mut x1, mut y1) =
+        (f64::INFINITY, f64::INFINITY, -f64::INFINITY, -f64::INFINITY);
+    for &b in bodies {
+        let bb = w.body_box(b);
+        if bb.is_empty() {
+            continue;
+        }
+        let corners: Vec<DVec3> = (0..8)
+            .map(|i| {
+                inv.apply(DVec3::new(
+                    if i & 1 == 0 { bb.min.x } else { bb.max.x },
+                    if i & 2 == 0 { bb.min.y } else { bb.max.y },
+                    if i & 4 == 0 { bb.min.z } else { bb.max.z },
+                ))
+            })
+            .collect();
+        if corners.iter().all(|c| c.z < cam.near) || corners.iter().all(|c| c.z > cam.far) {
+            continue;
+        }
+        if corners.iter().any(|c| c.z < cam.near) {
+            return Some(whole(cam));
+        }
+        for c in corners {
+            let (x, y) = (c.x / c.z * f + cx, c.y / c.z * f + cy);
+            x0 = x0.min(x);
+            x1 = x1.max(x);
+            y0 = y0.min(y);
+            y1 = y1.max(y);
+        }
+    }
+    if !(x0 <= x1 && y0 <= y1) {
+        return None;
+    }
+    let clamp = |v: f64, hi: u32| v.max(0.0).min(hi as f64) as u32;
+    let r = PixelRect {
+        x0: clamp(x0.floor() - 1.0, cam.width),
+        y0: clamp(y0.floor() - 1.0, cam.height),
+        x1: clamp(x1.ceil() + 1.0, cam.width),
+        y1: clamp(y1.ceil() + 1.0, cam.height),
+    };
+    (!r.is_empty()).then_some(r)
+}
+
+/// The full scene, and a mask of the ids that belong to `bodies`.
+fn scene_and_mask(w: &World, bodies: &[BodyId]) -> (Scene, Vec<bool>) {
+    let scene = Scene::of_world(w);
+    let mut mask = vec![false; scene.items.len() + 1];
+    for (k, it) in scene.items.iter().enumerate() {
+        if bodies.contains(&it.body) {
+            mask[k + 1] = true;
+        }
+    }
+    (scene, mask)
+}
+
+/// How many non-background pixels `img` has inside `win`.
+fn count_in(img: &IdImage, win: PixelRect, pred: impl Fn(u32) -> bool) -> usize {
+    let w = img.width as usize;
+    let mut n = 0;
+    for v in win.y0..win.y1 {
+        let row = &img.ids[v as usize * w..(v as usize + 1) * w];
+        n += row[win.x0 as usize..win.x1 as usize]
+            .iter()
+            .filter(|&&i| pred(i))
+            .count();
+    }
+    n
+}
+
+/// O's pixels in a render of O alone by a camera at `cam`'s position
+/// turned to look at the centre of O's box.
+pub fn solo_count(w: &World, cam: &Camera, t: Target, r: &mut dyn IdRenderer) -> usize {
+    let bodies = w.target_bodies(t);
+    let bb = w.target_box(t);
+    if bb.is_empty() {
+        return 0;
+    }
+    let turned = cam.at(looking_at(cam.pose.t, bb.center()));
+    let Some(win) = window_of(&turned, w, &bodies) else {
+        return 0;
+    };
+    let solo = Scene::of_bodies(w, &bodies);
+    let img = r.render_ids(&solo, &turned, Some(win));
+    count_in(&img, win, |i| i != BACKGROUND)
+}
+
+/// O's visible pixels in the full render from `cam`.
+pub fn visible_count(
+    w: &World,
+    cam: &Camera,
+    t: Target,
+    r: &mut dyn IdRenderer,
+    cache: &mut SeeingCache,
+) -> usize {
+    let bodies = w.target_bodies(t);
+    let Some(win) = window_of(cam, w, &bodies) else {
+        return 0;
+    };
+    let (scene, mask) = scene_and_mask(w, &bodies);
+    let img = cache.full(r, &scene, cam, win);
+    count_in(img, win, |i| mask[i as usize])
+}
+
+/// The visibility fraction of `t` seen by `cam`, in [0, 1].
+pub fn visibility(
+    w: &World,
+    cam: &Camera,
+    t: Target,
+    r: &mut dyn IdRenderer,
+    cache: &mut SeeingCache,
+) -> f64 {
+    let seen = visible_count(w, cam, t, r, cache);
+    if seen == 0 {
+        return 0.0;
+    }
+    let full = solo_count(w, cam, t, r);
+    if full == 0 {
+        return 0.0;
+    }
+    (seen as f64 / full as f64).min(1.0)
+}
+
+/// How much nearer than O's surface another body must be at a pixel to
+/// cover it: 1 mm plus 0.1 % of the depth, so that a body O rests on (the
+/// counter under a cup, whose faces meet O's at its rim) is not taken for
+/// an occluder on single-precision ties.
+pub fn depth_tolerance(d: f32) -> f32 {
+    0.001 + 0.001 * d
+}
+
+/// The bodies (not of `t`) that cover pixels of `t`'s solo render from
+/// `cam`, each once, in body order.
+pub fn occluders(
+    w: &World,
+    cam: &Camera,
+    t: Target,
+    r: &mut dyn IdRenderer,
+    cache: &mut SeeingCache,
+) -> Vec<BodyId> {
+    let bodies = w.target_bodies(t);
+    let Some(win) = window_of(cam, w, &bodies) else {
+        return Vec::new();
+    };
+    let solo = r.render_ids(&Scene::of_bodies(w, &bodies), cam, Some(win));
+    let (scene, mask) = scene_and_mask(w, &bodies);
+    let full = cache.full(r, &scene, cam, win);
+    let mut hit = vec![false; scene.items.len() + 1];
+    let wd = cam.width as usize;
+    for v in win.y0..win.y1 {
+        for u in win.x0..win.x1 {
+            let k = v as usize * wd + u as usize;
+            let f = full.ids[k] as usize;
+            if solo.ids[k] != BACKGROUND
+                && f != BACKGROUND as usize
+                && !mask[f]
+                && full.depth[k] < solo.depth[k] - depth_tolerance(solo.depth[k])
+            {
+                hit[f] = true;
+            }
+        }
+    }
+    let mut out: Vec<BodyId> = (1..hit.len())
+        .filter(|&i| hit[i])
+        .filter_map(|i| scene.body_of(i as u32))
+        .collect();
+    out.sort();
+    out
+}
+
+/// Every body with at least one pixel in the full render from `cam`, in
+/// body order.
+pub fn seen_bodies(
+    w: &World,
+    cam: &Camera,
+    r: &mut dyn IdRenderer,
+    cache: &mut SeeingCache,
+) -> Vec<BodyId> {
+    let scene = Scene::of_world(w);
+    let img = cache.full(r, &scene, cam, whole(cam));
+    let mut hit = vec![false; scene.items.len() + 1];
+    for &i in &img.ids {
+        hit[i as usize] = true;
+    }
+    let mut out: Vec<BodyId> = (1..hit.len())
+        .filter(|&i| hit[i])
+        .filter_map(|i| scene.body_of(i as u32))
+        .collect();
+    out.sort();
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::pose::Pose;
+    use crate::seeing::raycast::CpuRenderer;
+    use crate::world::objects::Object;
+    use crate::world::shapes::{primitive_part, Geometry, ShapeSpec};
+    use envision_interpreter::Atom;
+
+    fn obj(name: &str, spec: ShapeSpec, at: [f64; 3]) -> Object {
+        let part = primitive_part(&spec, &Pose::IDENTITY).expect("a primitive");
+        Object {
+            name: Atom::new(name),
+            otype: Atom::new("thing"),
+            geometry: Arc::new(Geometry::new(vec![part])),
+            shape: Arc::new(Default::default()),
+            pose: Pose::from_xyz(at[0], at[1], at[2]),
+            is_static: false,
+            mass: 1.0,
+            friction: 0.5,
+            color: [0.5, 0.5, 0.5],
+            attached: None,
+        }
+    }
+
+    fn cam_at(eye: [f64; 3], at: [f64; 3]) -> Camera {
+        Camera {
+            pose: looking_at(DVec3::from_array(eye), DVec3::from_array(at)),
+            width: 320,
+            height: 200,
+            vfov: 50f64.to_radians(),
+            near: 0.1,
+            far: 10.0,
+        }
+    }
+
+    fn world(objs: Vec<Object>) -> World {
+        World {
+            objects: objs,
+            models: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn a_free_object_is_fully_visible_and_a_hidden_one_is_not() {
+        let w = world(vec![
+            obj("cup", ShapeSpec::Cylinder(0.04, 0.1), [2.0, 0.0, 0.0]),
+            obj("wall", ShapeSpec::Box(0.05, 0.5, 0.5), [1.0, 0.0, 0.0]),
+            obj("ball", ShapeSpec::Sphere(0.05), [2.0, 1.0, 0.0]),
+        ]);
+        let c = cam_at([0.0; 3], [1.0, 0.0, 0.0]);
+        let mut cache = SeeingCache::default();
+        let r = &mut CpuRenderer;
+        assert_eq!(visibility(&w, &c, Target::Object(0), r, &mut cache), 0.0);
+        assert_eq!(
+            occluders(&w, &c, Target::Object(0), r, &mut cache),
+            vec![BodyId::Object(1)]
+        );
+        let f = visibility(&w, &c, Target::Object(2), r, &mut cache);
+        assert!(f > 0.97, "{f}");
+        assert!(occluders(&w, &c, Target::Object(2), r, &mut cache).is_empty());
+    }
+
+    #[test]
+    fn half_out_of_the_image_counts_only_the_half_inside() {
+        // The right image border is the plane through the camera at the
+        // horizontal half angle; a ball centred on it is half in view. The
+        // same camera with an image twice as wide sees all of it: its
+        // columns left of the narrow image's border are exactly the
+        // narrow image's visible pixels.
+        let c = cam_at([0.0; 3], [1.0, 0.0, 0.0]);
+        let half = (160.0 / c.focal()).atan();
+        let at = [3.0 * half.cos(), -3.0 * half.sin(), 0.0];
+        let w = world(vec![obj("ball", ShapeSpec::Sphere(0.2), at)]);
+        let mut cache = SeeingCache::default();
+        let vis = visible_count(&w, &c, Target::Object(0), &mut CpuRenderer, &mut cache);
+        let wide = Camera { width: 640, ..c };
+        let img = CpuRenderer.render_ids(&Scene::of_world(&w), &wide, None);
+        let left = (0..200u32)
+            .flat_map(|v| (0..480u32).map(move |u| (u, v)))
+            .filter(|&(u, v)| img.id(u, v) == 1)
+            .count();
+        assert_eq!(vis, left);
+        let total = img.count(1);
+        assert!((total as f64 - 2.0 * vis as f64).abs() < 0.1 * total as f64);
+        // The fraction counts the half outside against it (the solo
+        // render on the axis covers fewer pixels than the stretched
+        // picture at the border, so it is more than a half).
+        let f = visibility(&w, &c, Target::Object(0), &mut CpuRenderer, &mut cache);
+        assert!(f > 0.4 && f < 0.99, "{f}");
+    }
+
+    #[test]
+    fn behind_or_beyond_far_is_invisible() {
+        let w = world(vec![
+            obj("a", ShapeSpec::Sphere(0.1), [-2.0, 0.0, 0.0]),
+            obj("b", ShapeSpec::Sphere(0.3), [11.0, 0.0, 0.0]),
+        ]);
+        let c = cam_at([0.0; 3], [1.0, 0.0, 0.0]);
+        let mut cache = SeeingCache::default();
+        for k in 0..2 {
+            let f = visibility(&w, &c, Target::Object(k), &mut CpuRenderer, &mut cache);
+            assert_eq!(f, 0.0);
+        }
+        assert!(window_of(&c, &w, &[BodyId::Object(0)]).is_none());
+    }
+
+    #[test]
+    fn one_full_render_serves_many_queries() {
+        let objs: Vec<Object> = (0..10)
+            .map(|k| {
+                let y = -0.9 + 0.2 * k as f64;
+                obj(&format!("o{k}"), ShapeSpec::Sphere(0.05), [2.0, y, 0.0])
+            })
+            .collect();
+        let w = world(objs);
+        let c = cam_at([0.0; 3], [1.0, 0.0, 0.0]);
+        let mut cache = SeeingCache::default();
+        let seen = seen_bodies(&w, &c, &mut CpuRenderer, &mut cache);
+        assert_eq!(seen.len(), 10);
+        assert_eq!(cache.full_renders, 1);
+        let fresh: Vec<f64> = (0..10)
+            .map(|k| {
+                let mut c2 = SeeingCache::default();
+                visibility(&w, &c, Target::Object(k), &mut CpuRenderer, &mut c2)
+            })
+            .collect();
+        for (k, f0) in fresh.iter().enumerate() {
+            let f = visibility(&w, &c, Target::Object(k), &mut CpuRenderer, &mut cache);
+            assert_eq!(f, *f0);
+            assert!(f > 0.9, "{f}");
+        }
+        assert_eq!(cache.full_renders, 1);
+        // Another world state is another render.
+        let mut w2 = w.clone();
+        w2.objects[0].pose = Pose::from_xyz(2.0, -0.9, 0.5);
+        visibility(&w2, &c, Target::Object(3), &mut CpuRenderer, &mut cache);
+        assert_eq!(cache.full_renders, 2);
+    }
+}
