@@ -14,6 +14,7 @@ pub mod camera;
 pub mod gpu;
 pub mod image;
 pub mod scene;
+pub mod tessellate;
 
 use camera::Camera;
 use image::{IdImage, PixelRect};
