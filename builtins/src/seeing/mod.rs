@@ -33,6 +33,19 @@ pub trait IdRenderer: Send {
     /// pixels inside it need be rendered; the others are left empty (id 0).
     fn render_ids(&mut self, scene: &Scene, cam: &Camera, window: Option<PixelRect>) -> IdImage;
 
+    /// [`IdRenderer::render_ids`], or why it could not render (a GPU
+    /// device lost, out of memory, a camera bigger than the device's
+    /// textures): the caller can then render with another back end. A
+    /// renderer that cannot fail keeps this default.
+    fn try_render_ids(
+        &mut self,
+        scene: &Scene,
+        cam: &Camera,
+        window: Option<PixelRect>,
+    ) -> Result<IdImage, String> {
+        Ok(self.render_ids(scene, cam, window))
+    }
+
     /// A short name for messages and benchmarks (`cpu`, `gpu`).
     fn name(&self) -> &'static str;
 }
