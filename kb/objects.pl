@@ -20,8 +20,11 @@
     Masses: ceramic cup 0.25 kg, plate 0.4 kg, bowl 0.3 kg; a litre of milk 1 kg; a
     cereal box 0.4 kg; a steel spoon 0.05 kg.
 
-    Grasps (side, front, top by type) come with the reaching predicates, later.
+    Grasps (front, left_side, right_side, top by type), the robot's arms and its camera
+    for the reaching predicates are in grasps.pl, loaded here.
 */
+
+:- ensure_loaded(grasps).
 
 %!  object_model(?Type, ?Shape, ?Options) is nondet.
 %

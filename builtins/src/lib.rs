@@ -15,6 +15,7 @@ pub mod kinematics;
 pub mod physics;
 pub mod pose;
 pub mod predicates;
+pub mod reaching;
 pub mod seeing;
 pub mod terms;
 pub mod world;
@@ -41,15 +42,22 @@ pub const WORLD: &[Builtin] = &[Builtin {
 
 /// The Prolog part of the world library (name, source), to be consulted
 /// after the interpreter's prelude.
-pub const PRELUDE: &[(&str, &str)] = &[(
-    "builtins/prelude/world.pl",
-    include_str!("../prelude/world.pl"),
-)];
+pub const PRELUDE: &[(&str, &str)] = &[
+    (
+        "builtins/prelude/world.pl",
+        include_str!("../prelude/world.pl"),
+    ),
+    (
+        "builtins/prelude/reaching.pl",
+        include_str!("../prelude/reaching.pl"),
+    ),
+];
 
 /// Register every predicate of this crate.
 pub fn register(db: &Database) {
     db.register(WORLD);
     db.register(predicates::WORLD_PREDICATES);
+    db.register(reaching::predicates::REACHING_PREDICATES);
 }
 
 /// Consult [`PRELUDE`] as library predicates (call after the interpreter's

@@ -1,0 +1,158 @@
+//! Grasps: where the gripper's tool frame goes to hold an object, by
+//! object type, as the paper's side, front and top grasps.
+//!
+//! A KB declares them in Prolog (`kb/grasps.pl`: `grasp(Type, Name,
+//! GraspPose, PreGraspOffset)`), so that a KB can add a type. `GraspPose`
+//! is the tool frame (the PR2's `?_gripper_tool_frame`: x is the approach
+//! direction, the fingers close along y) in the object's *grasp frame*:
+//! the object's own frame turned about its z axis so that its x axis
+//! points away from the robot. "front" then means approaching from the
+//! robot's side of the object, as CRAM's `:front` grasp does for an object
+//! in front of the robot. A body of revolution (a cylinder or a sphere
+//! about the object's z axis: a cup, a plate, a bowl) has no faces, so the
+//! grasp frame turns by exactly the robot's bearing; any other body (a
+//! box, a mesh) keeps its faces: the turn is the quarter turn of its own
+//! frame nearest to that bearing, so a front grasp of a milk carton meets
+//! the face the robot sees best. The pre-grasp is the grasp moved back
+//! along the approach (the tool frame's -x) by `PreGraspOffset` metres.
+
+use crate::pose::Pose;
+use crate::world::shapes::Geometry;
+use crate::world::World;
+use envision_interpreter::Atom;
+use rapier3d::glamx::{DQuat, DVec3};
+use rapier3d::parry::shape::ShapeType;
+use std::f64::consts::FRAC_PI_2;
+
+/// One grasp of a type: its name and the tool frame in the grasp frame.
+#[derive(Clone, Debug)]
+pub struct Grasp {
+    /// `front`, `left_side`, `right_side`, `top`, or a KB's own name.
+    pub name: Atom,
+    /// The tool frame in the object's grasp frame.
+    pub pose: Pose,
+    /// How far back along the approach the pre-grasp is, metres.
+    pub pre_offset: f64,
+}
+
+impl Grasp {
+    /// The pre-grasp tool frame in the grasp frame.
+    pub fn pre_pose(&self) -> Pose {
+        self.pose
+            .compose(&Pose::from_xyz(-self.pre_offset, 0.0, 0.0))
+    }
+}
+
+/// Is the geometry a body of revolution about its frame's z axis (one
+/// centred ball, or one centred cylinder standing on z)? Then every
+/// azimuth is alike and the grasp frame follows the robot exactly.
+pub fn is_round(g: &Geometry) -> bool {
+    let [p] = g.parts.as_slice() else {
+        return false;
+    };
+    if p.local.t.truncate().length() > 1e-6 {
+        return false;
+    }
+    match p.shape.shape_type() {
+        ShapeType::Ball => true,
+        // parry's cylinder axis is its local y.
+        ShapeType::Cylinder => (p.local.q * DVec3::Y).z.abs() > 1.0 - 1e-6,
+        _ => false,
+    }
+}
+
+/// The grasp frame of object `i` for a robot standing at `from` (world
+/// frame; only the direction from the robot to the object matters).
+pub fn grasp_frame(w: &World, i: usize, from: DVec3) -> Pose {
+    let op = w.object_pose(i);
+    // The bearing from the robot to the object, in the object's own frame
+    // (its xy plane).
+    let d = op.q.conjugate() * (op.t - from);
+    let mut a = if d.x.abs() + d.y.abs() < 1e-9 {
+        0.0
+    } else {
+        d.y.atan2(d.x)
+    };
+    if !is_round(&w.objects[i].geometry) {
+        a = (a / FRAC_PI_2).round() * FRAC_PI_2;
+    }
+    Pose::new(op.t, op.q * DQuat::from_rotation_z(a))
+}
+
+/// The world poses of a grasp and its pre-grasp in a grasp frame.
+pub fn world_grasp(frame: &Pose, g: &Grasp) -> (Pose, Pose) {
+    (frame.compose(&g.pose), frame.compose(&g.pre_pose()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::world::objects::Object;
+    use crate::world::shapes::{primitive_part, ShapeSpec};
+    use std::sync::Arc;
+
+    fn world_with(spec: ShapeSpec, pose: Pose) -> World {
+        let mut w = World::default();
+        w.objects.push(Object {
+            name: Atom::new("o"),
+            otype: Atom::new("t"),
+            geometry: Arc::new(Geometry::new(vec![
+                primitive_part(&spec, &Pose::IDENTITY).unwrap()
+            ])),
+            shape: Arc::new(envision_interpreter::FlatTerm::default()),
+            pose,
+            is_static: false,
+            mass: 1.0,
+            friction: 0.5,
+            color: [0.5; 3],
+            attached: None,
+        });
+        w
+    }
+
+    #[test]
+    fn round_objects_face_the_robot() {
+        let w = world_with(
+            ShapeSpec::Cylinder(0.04, 0.1),
+            Pose::from_xyz(1.0, 1.0, 0.8),
+        );
+        let f = grasp_frame(&w, 0, DVec3::new(0.0, 0.0, 0.0));
+        // x points from the robot to the cup: (1, 1)/sqrt(2), level.
+        let x = f.q * DVec3::X;
+        assert!((x.x - x.y).abs() < 1e-9 && x.z.abs() < 1e-9 && x.x > 0.0);
+        assert!((f.q * DVec3::Z).z > 1.0 - 1e-9);
+    }
+
+    #[test]
+    fn boxes_keep_their_faces() {
+        let w = world_with(
+            ShapeSpec::Box(0.07, 0.07, 0.2),
+            Pose::from_xyz_rpy([1.0, 0.3, 0.8], [0.0, 0.0, 0.2]),
+        );
+        let f = grasp_frame(&w, 0, DVec3::ZERO);
+        // The bearing is atan2(0.3, 1) = 0.29 rad: the box's own +x face
+        // (yaw 0.2) is the nearest, so the frame is the box's.
+        assert!(f.angle_to(&w.objects[0].pose) < 1e-9);
+        // Seen from the +y side, the frame turns a quarter: x = box's -y.
+        let f = grasp_frame(&w, 0, DVec3::new(1.0, 3.0, 0.0));
+        let x = f.q * DVec3::X;
+        let box_y = w.objects[0].pose.q * DVec3::Y;
+        assert!((x + box_y).length() < 1e-9);
+    }
+
+    #[test]
+    fn pre_grasp_is_behind_along_the_approach() {
+        let g = Grasp {
+            name: Atom::new("top"),
+            // Approach straight down: tool x = world -z.
+            pose: Pose::new(
+                DVec3::new(0.0, 0.0, 0.05),
+                DQuat::from_rotation_y(FRAC_PI_2),
+            ),
+            pre_offset: 0.1,
+        };
+        let (gp, pp) = world_grasp(&Pose::from_xyz(0.0, 0.0, 1.0), &g);
+        assert!((gp.t - DVec3::new(0.0, 0.0, 1.05)).length() < 1e-9);
+        assert!((pp.t - DVec3::new(0.0, 0.0, 1.15)).length() < 1e-9);
+    }
+}

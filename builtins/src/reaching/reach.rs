@@ -1,0 +1,311 @@
+//! Reachability and blocking: inverse kinematics per grasp and arm, and
+//! the collisions of the robot in the configurations found.
+//!
+//! CRAM asks, for each grasp of the object and each arm, whether an IK
+//! solution puts the gripper at the grasp pose; `reachable` is that
+//! question, with the gripper within 1 cm and 0.1 rad of the grasp pose.
+//! The solver's answer is checked here again by forward kinematics (and
+//! against the joint limits) rather than trusted. `blocking` takes the
+//! configurations found (for each arm and grasp: the grasp and, when it has
+//! a solution of its own, the pre-grasp) and collects what the arm's links
+//! then penetrate, besides the object and what it stands on.
+
+use crate::geometry;
+use crate::kinematics::chain::{Chain, ChainError};
+use crate::kinematics::ik::{self, IkMode, IkOptions};
+use crate::pose::Pose;
+use crate::reaching::grasps::{self, Grasp};
+use crate::world::shapes::{part_box, Geometry};
+use crate::world::urdf::ModelDef;
+use crate::world::{BodyId, Target, World};
+use envision_interpreter::library::system::Rng;
+use envision_interpreter::Atom;
+use rapier3d::parry::query;
+
+/// The contract's position tolerance: the gripper within 1 cm of the grasp.
+pub const POS_TOL: f64 = 0.01;
+/// The contract's orientation tolerance, radians.
+pub const ROT_TOL: f64 = 0.1;
+
+/// An arm: its name (`left`, `right`) and its chain from the arm's base
+/// link to the tool frame.
+pub struct Arm {
+    /// The name a KB gives it (`robot_arm/4`).
+    pub name: Atom,
+    /// The kinematic chain.
+    pub chain: Chain,
+}
+
+impl Arm {
+    /// The arm `name` of a model: the chain from `base` to `tip`.
+    pub fn new(def: &ModelDef, name: Atom, base: &str, tip: &str) -> Result<Arm, ChainError> {
+        Ok(Arm {
+            name,
+            chain: Chain::new(def, base, tip)?,
+        })
+    }
+}
+
+/// One reaching configuration: an arm, a grasp, and the chain's joint
+/// values at the grasp (and at the pre-grasp when that has a solution).
+#[derive(Clone, Debug)]
+pub struct Reach {
+    /// Index into the arms.
+    pub arm: usize,
+    /// Index into the grasps.
+    pub grasp: usize,
+    /// The chain's joints at the grasp.
+    pub q: Vec<f64>,
+    /// The chain's joints at the pre-grasp, if reachable.
+    pub pre_q: Option<Vec<f64>>,
+}
+
+/// Does `q` put the chain's tip within the contract's tolerances of
+/// `target`, inside the joint limits? Forward kinematics decides, not the
+/// solver's own report.
+pub fn close_enough(chain: &Chain, base_world: &Pose, target: &Pose, q: &[f64]) -> bool {
+    if q.len() != chain.dof() {
+        return false;
+    }
+    for (k, &v) in q.iter().enumerate() {
+        if !v.is_finite() {
+            return false;
+        }
+        if !chain.continuous[k] && !(chain.lower[k] - 1e-9..=chain.upper[k] + 1e-9).contains(&v) {
+            return false;
+        }
+    }
+    let p = chain.tip_pose(base_world, q);
+    p.distance(target) <= POS_TOL && p.angle_to(target) <= ROT_TOL
+}
+
+/// The options every reaching query solves with: full pose, the
+/// contract's tolerances, the solver's default iterations and restarts.
+pub fn ik_options() -> IkOptions {
+    IkOptions {
+        mode: IkMode::Pose,
+        pos_tol: POS_TOL,
+        rot_tol: ROT_TOL,
+        ..IkOptions::default()
+    }
+}
+
+/// An IK solution for `target` seeded from `seed`, checked by FK.
+pub fn solve_checked(
+    chain: &Chain,
+    base_world: &Pose,
+    target: &Pose,
+    seed: &[f64],
+    opts: &IkOptions,
+    rng: &mut Rng,
+) -> Option<Vec<f64>> {
+    let s = ik::solve(chain, base_world, target, seed, opts, rng)?;
+    close_enough(chain, base_world, target, &s.q).then_some(s.q)
+}
+
+/// The reaching configurations of `arm` for object `obj` with each of
+/// `grasps`, from the robot's current base and joints (the IK seed). With
+/// `first` it stops at the first grasp that reaches; with `pre` it also
+/// solves each pre-grasp (seeded from its grasp's solution).
+#[allow(clippy::too_many_arguments)]
+pub fn arm_reaches(
+    w: &World,
+    robot: usize,
+    obj: usize,
+    arm_index: usize,
+    arm: &Arm,
+    grasps: &[Grasp],
+    pre: bool,
+    first: bool,
+    rng: &mut Rng,
+) -> Vec<Reach> {
+    let md = &w.models[robot];
+    let base_world = arm.chain.base_pose(md);
+    let seed = arm.chain.read(md);
+    let frame = grasps::grasp_frame(w, obj, md.base.t);
+    let opts = ik_options();
+    let mut out = Vec::new();
+    for (gi, g) in grasps.iter().enumerate() {
+        let (gp, pp) = grasps::world_grasp(&frame, g);
+        let Some(q) = solve_checked(&arm.chain, &base_world, &gp, &seed, &opts, rng) else {
+            continue;
+        };
+        let pre_q = if pre {
+            solve_checked(&arm.chain, &base_world, &pp, &q, &opts, rng)
+        } else {
+            None
+        };
+        out.push(Reach {
+            arm: arm_index,
+            grasp: gi,
+            q,
+            pre_q,
+        });
+        if first {
+            break;
+        }
+    }
+    out
+}
+
+/// Can any of `arms` reach object `obj` with any of `grasps` (the first
+/// solution ends the search)?
+pub fn reachable(
+    w: &World,
+    robot: usize,
+    obj: usize,
+    arms: &[Arm],
+    grasps: &[Grasp],
+    rng: &mut Rng,
+) -> bool {
+    arms.iter()
+        .enumerate()
+        .any(|(k, a)| !arm_reaches(w, robot, obj, k, a, grasps, false, true, rng).is_empty())
+}
+
+/// Do two geometries overlap by more than `depth` (a penetration, not a
+/// touch)? A pair parry cannot measure the depth of counts when parry says
+/// they intersect.
+pub fn penetrating(ga: &Geometry, pa: &Pose, gb: &Geometry, pb: &Pose, depth: f64) -> bool {
+    for a in &ga.parts {
+        let ba = part_box(a, pa);
+        let wa = pa.compose(&a.local).to_f32();
+        for b in &gb.parts {
+            if !ba.intersects(&part_box(b, pb)) {
+                continue;
+            }
+            let wb = pb.compose(&b.local).to_f32();
+            match query::contact(&wa, &*a.shape, &wb, &*b.shape, 0.0) {
+                Ok(Some(c)) if (c.dist as f64) < -depth => return true,
+                Ok(_) => {}
+                Err(_) => {
+                    if query::intersection_test(&wa, &*a.shape, &wb, &*b.shape)
+                        .is_ok_and(|i| i.intersecting)
+                    {
+                        return true;
+                    }
+                }
+            }
+        }
+    }
+    false
+}
+
+/// The bodies `blocking` never reports for object `obj`: the object, what
+/// it stands on (CRAM's supported-by: in contact and its box centre below
+/// the object's), and the objects attached to the robot (they move with
+/// it).
+pub fn excluded(w: &World, robot: usize, obj: usize, tol: f64) -> Vec<BodyId> {
+    let me = BodyId::Object(obj);
+    let mut out = vec![me];
+    let name = w.models[robot].name;
+    for b in w.bodies() {
+        if b == me || w.body_model(b) == Some(robot) {
+            continue;
+        }
+        if let BodyId::Object(i) = b {
+            if w.objects[i].attached.is_some_and(|a| a.model == name) {
+                out.push(b);
+                continue;
+            }
+        }
+        let t = crate::predicates::body_target(b);
+        if geometry::bodies_touch(w, me, b, tol) && geometry::above(w, Target::Object(obj), t) {
+            out.push(b);
+        }
+    }
+    out
+}
+
+/// The links an arm moves: every link below the chain's first joint (the
+/// arm's links, the gripper and its fingers, whatever is mounted on them).
+pub fn arm_links(def: &ModelDef, chain: &Chain) -> Vec<usize> {
+    let mut on = vec![false; def.links.len()];
+    if let Some(&j0) = chain.joints.first() {
+        on[def.joints[j0].child] = true;
+    }
+    for &j in &def.order {
+        let jd = &def.joints[j];
+        if on[jd.parent] {
+            on[jd.child] = true;
+        }
+    }
+    (0..def.links.len()).filter(|&l| on[l]).collect()
+}
+
+/// What the arm's links ([`arm_links`]) penetrate (by more than `depth`)
+/// when `arm` is at `q`: bodies of the world that are not the robot's and
+/// not in `except`, in [`World::bodies`] order, each once. Only the arm
+/// counts: the question is what the arm runs into on its way to the grasp,
+/// not what the rest of the robot already touches where it stands.
+pub fn collisions(
+    w: &World,
+    robot: usize,
+    arm: &Arm,
+    q: &[f64],
+    except: &[BodyId],
+    depth: f64,
+) -> Vec<BodyId> {
+    let mut md = w.models[robot].clone();
+    arm.chain.write(&mut md, q);
+    let mine: Vec<(usize, &std::sync::Arc<Geometry>)> = arm_links(&md.def, &arm.chain)
+        .into_iter()
+        .filter_map(|l| md.def.links[l].geometry.as_ref().map(|g| (l, g)))
+        .collect();
+    let mut out = Vec::new();
+    for b in w.bodies() {
+        if w.body_model(b) == Some(robot) || except.contains(&b) {
+            continue;
+        }
+        let Some(gb) = w.body_geometry(b) else {
+            continue;
+        };
+        let pb = w.body_pose(b);
+        let bb = gb.world_box(&pb);
+        let hit = mine.iter().any(|&(l, g)| {
+            let pl = md.links[l];
+            g.world_box(&pl).intersects(&bb) && penetrating(g, &pl, gb, &pb, depth)
+        });
+        if hit {
+            out.push(b);
+        }
+    }
+    out
+}
+
+/// `blocking`: every reaching configuration of every arm and grasp (grasp
+/// and pre-grasp), and the union of what the robot then collides with,
+/// less [`excluded`]. `None` when no configuration exists: blocking is a
+/// question about the reaching configurations (CRAM), so without one there
+/// is no answer.
+pub fn blockers(
+    w: &World,
+    robot: usize,
+    obj: usize,
+    arms: &[Arm],
+    grasps: &[Grasp],
+    tol: f64,
+    rng: &mut Rng,
+) -> Option<Vec<BodyId>> {
+    let mut configs = Vec::new();
+    for (k, a) in arms.iter().enumerate() {
+        configs.extend(arm_reaches(w, robot, obj, k, a, grasps, true, false, rng));
+    }
+    if configs.is_empty() {
+        return None;
+    }
+    let except = excluded(w, robot, obj, tol);
+    let mut out: Vec<BodyId> = Vec::new();
+    for r in &configs {
+        let arm = &arms[r.arm];
+        for q in std::iter::once(&r.q).chain(r.pre_q.as_ref()) {
+            for b in collisions(w, robot, arm, q, &except, tol) {
+                if !out.contains(&b) {
+                    out.push(b);
+                }
+            }
+        }
+    }
+    out.sort();
+    Some(out)
+}
