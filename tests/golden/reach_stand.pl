@@ -1,0 +1,52 @@
+% poses_for_reaching/3 and poses_for_seeing/3 on the project's PR2
+% (kb/kitchen.pl): every sampled base pose is checked by moving the robot
+% there (assert_pose/2, undone afterwards) and asking reachable/2 or
+% look_at/2 again; also the sampling band (0.2-0.7 m from the cup to the
+% front of the 0.668 m base, i.e. 0.534-1.034 m to its centre) and the yaw
+% (facing the cup, give or take 0.15 rad).
+:- consult('../../kb/kitchen.pl').
+
+% A second cup on the table, and one floating out of reach above the room.
+:- spawn_object(mug, cup, pose([1.2, -0.35, 0.8], [0.0, 0.0, 0.0, 1.0])).
+:- spawn_object(kite, cup, pose([0.0, 0.0, 2.4], [0.0, 0.0, 0.0, 1.0])).
+
+%   in_band(+Obj, +BasePose): the base pose is in the reaching band around Obj
+%   and faces it; in_band_seeing/2 the same for the seeing band (0.3-1.5 m).
+in_band(O, P) :-
+    in_band(O, P, 0.2, 0.7).
+
+in_band_seeing(O, P) :-
+    in_band(O, P, 0.3, 1.5).
+
+in_band(O, P, Lo, Hi) :-
+    object_pose(O, OP),
+    pose_xyz_yaw(OP, OX, OY, _, _),
+    pose_xyz_yaw(P, X, Y, Z, Yaw),
+    Z =:= 0.0,
+    D is sqrt((OX - X) ** 2 + (OY - Y) ** 2) - 0.334,
+    D >= Lo - 1.0e-6, D =< Hi + 1.0e-6,
+    Bearing is atan2(OY - Y, OX - X),
+    E is abs(atan2(sin(Bearing - Yaw), cos(Bearing - Yaw))),
+    E =< 0.15 + 1.0e-6.
+
+%   reaches_from(+Obj, +BasePose): with the base moved there, Obj is reachable
+%   and the base box touches nothing.
+reaches_from(O, P) :-
+    assert_pose(pr2, P),
+    reachable(pr2, O),
+    \+ contact(link(pr2, base_link), _).
+
+sees_from(O, P) :-
+    assert_pose(pr2, P),
+    look_at(pr2, O),
+    \+ contact(link(pr2, base_link), _).
+
+rounded(pose([X, Y, Z], _), Yaw0, [RX, RY, RZ, RYaw]) :-
+    RX is round(X * 1000) / 1000, RY is round(Y * 1000) / 1000,
+    RZ is round(Z * 1000) / 1000, RYaw is round(Yaw0 * 1000) / 1000.
+
+%   sampled(+Pred, +Seed, +Obj, -Poses): every answer of Pred for Obj after
+%   set_random(seed(Seed)).
+sampled(Pred, Seed, O, Ps) :-
+    set_random(seed(Seed)),
+    findall(P, call(Pred, pr2, O, P), Ps).
