@@ -51,6 +51,10 @@ pub const PRELUDE: &[(&str, &str)] = &[
         "builtins/prelude/reaching.pl",
         include_str!("../prelude/reaching.pl"),
     ),
+    (
+        "builtins/prelude/seeing.pl",
+        include_str!("../prelude/seeing.pl"),
+    ),
 ];
 
 /// Register every predicate of this crate.
@@ -58,6 +62,7 @@ pub fn register(db: &Database) {
     db.register(WORLD);
     db.register(predicates::WORLD_PREDICATES);
     db.register(reaching::predicates::REACHING_PREDICATES);
+    db.register(seeing::predicates::SEEING_PREDICATES);
 }
 
 /// Consult [`PRELUDE`] as library predicates (call after the interpreter's

@@ -1,10 +1,12 @@
 % poses_for_reaching/3 and poses_for_seeing/3 on the project's PR2
 % (kb/kitchen.pl): every sampled base pose is checked by moving the robot
 % there (assert_pose/2, undone afterwards) and asking reachable/2 or
-% look_at/2 again; also the sampling band (0.2-0.7 m from the cup to the
+% look_at/2 and visible/2 again; also the sampling band (0.2-0.7 m from the cup to the
 % front of the 0.668 m base, i.e. 0.534-1.034 m to its centre) and the yaw
 % (facing the cup, give or take 0.15 rad).
 :- consult('../../kb/kitchen.pl').
+% The CPU ray caster, exact on every machine (predicates.md, rendering).
+:- set_physics_flag(renderer, cpu).
 
 % A second cup on the table, and one floating out of reach above the room.
 :- spawn_object(mug, cup, pose([1.2, -0.35, 0.8], [0.0, 0.0, 0.0, 1.0])).
@@ -36,9 +38,12 @@ reaches_from(O, P) :-
     reachable(pr2, O),
     \+ contact(link(pr2, base_link), _).
 
+%   sees_from(+Obj, +BasePose): with the base moved there and the head pointed
+%   at Obj, Obj is visible (visible/2) and the base box touches nothing.
 sees_from(O, P) :-
     assert_pose(pr2, P),
     look_at(pr2, O),
+    visible(pr2, O),
     \+ contact(link(pr2, base_link), _).
 
 rounded(pose([X, Y, Z], _), Yaw0, [RX, RY, RZ, RYaw]) :-
