@@ -57,6 +57,9 @@ fn cup_grasps() -> Vec<Grasp> {
 
 fn benches(c: &mut Criterion) {
     let mut m = scene();
+    c.bench_function("true (Prolog query overhead)", |b| {
+        b.iter(|| black_box(holds(&mut m, "true").unwrap()))
+    });
     c.bench_function("reachable(pr2, mug), reachable (Prolog query)", |b| {
         b.iter(|| black_box(holds(&mut m, "reachable(pr2, mug)").unwrap()))
     });
