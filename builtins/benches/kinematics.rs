@@ -77,14 +77,24 @@ fn targets(s: &Setup, n: usize, seed: u64) -> Vec<Pose> {
         .collect()
 }
 
+/// This thread's CPU time so far, seconds (Linux; `None` elsewhere): a
+/// mean over a pass that the scheduler's preemptions on a busy machine do
+/// not inflate, unlike wall-clock times.
+fn thread_cpu() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: f64 = s.split_whitespace().next()?.parse().ok()?;
+    Some(ns * 1e-9)
+}
+
 fn percentile(v: &[f64], p: f64) -> f64 {
     v[((v.len() - 1) as f64 * p).round() as usize]
 }
 
 /// The printed pass: success rate and single-solve time distribution.
-fn report(s: &Setup, mode: IkMode, n: usize) {
+fn report(s: &Setup, mode: IkMode, restarts: usize, n: usize) {
     let opts = IkOptions {
         mode,
+        restarts,
         ..IkOptions::default()
     };
     let zero = vec![0.0; s.arm.dof()];
@@ -93,7 +103,9 @@ fn report(s: &Setup, mode: IkMode, n: usize) {
     let mut times = Vec::with_capacity(n);
     let mut ok_times = Vec::with_capacity(n);
     let mut ok = 0;
-    for t in targets(s, n, 42) {
+    let targets = targets(s, n, 42);
+    let cpu0 = thread_cpu();
+    for t in targets {
         let t0 = Instant::now();
         let r = solve_with_stats(&s.arm, &s.base, &t, &zero, &opts, &mut rng, &mut st);
         let dt = t0.elapsed().as_secs_f64() * 1e6;
@@ -103,11 +115,15 @@ fn report(s: &Setup, mode: IkMode, n: usize) {
             ok_times.push(dt);
         }
     }
+    let cpu = match (cpu0, thread_cpu()) {
+        (Some(a), Some(b)) => format!("{:.1}", (b - a) * 1e6 / n as f64),
+        _ => "n/a".to_string(),
+    };
     times.sort_by(f64::total_cmp);
     ok_times.sort_by(f64::total_cmp);
     let mean = times.iter().sum::<f64>() / n as f64;
     println!(
-        "IK {mode:?}: {ok}/{n} solved ({:.2} %); solve time µs: median {:.1}, mean {:.1}, p90 {:.1}, p99 {:.1}, max {:.1}; solved ones median {:.1}; per solve {:.2} attempts, {:.1} iterations",
+        "IK {mode:?}, {restarts} restarts: {ok}/{n} solved ({:.2} %); solve time µs: median {:.1}, mean {:.1} (CPU {cpu}), p90 {:.1}, p99 {:.1}, max {:.1}; solved ones median {:.1}; per solve {:.2} attempts, {:.1} iterations",
         100.0 * ok as f64 / n as f64,
         percentile(&times, 0.5),
         mean,
@@ -126,8 +142,10 @@ fn benches(c: &mut Criterion) {
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(10000);
-    report(&s, IkMode::Pose, n);
-    report(&s, IkMode::Position, n);
+    let r = IkOptions::default().restarts;
+    report(&s, IkMode::Pose, r, n);
+    report(&s, IkMode::Position, r, n);
+    report(&s, IkMode::Pose, 2 * r, n);
 
     let zero = vec![0.0; 7];
     let pool = targets(&s, 1000, 7);

@@ -572,6 +572,43 @@ mod tests {
         assert!(pos.is_some());
     }
 
+    /// With the torso (a prismatic joint) the chain has 8 variables.
+    #[test]
+    fn chain_with_the_torso_solves_too() {
+        let c = Chain::new(&kb_pr2(), "base_footprint", "r_gripper_tool_frame").unwrap();
+        assert_eq!(c.dof(), 8);
+        assert!(c.segs[0].prismatic);
+        let (ok, st) = success_rate(&c, IkMode::Pose, 300);
+        println!("with torso: {ok}/300, {st:?}");
+        assert!(ok >= 298, "{ok}/300");
+    }
+
+    #[test]
+    fn odd_inputs_do_not_panic() {
+        let c = arm();
+        let base = Pose::IDENTITY;
+        let opts = IkOptions::default();
+        let mut rng = Rng::seeded(4);
+        let target = c.tip_pose(&base, &[0.1, 0.3, -0.4, -1.2, 0.0, -0.8, 0.0]);
+        // A seed of the wrong length is padded with zeros or cut.
+        assert!(solve(&c, &base, &target, &[], &opts, &mut rng).is_some());
+        assert!(solve(&c, &base, &target, &[0.0; 12], &opts, &mut rng).is_some());
+        // A seed with NaN or outside the limits.
+        let bad = [f64::NAN, 9.0, -9.0, 9.0, 1e9, -9.0, f64::INFINITY];
+        assert!(solve(&c, &base, &target, &bad, &opts, &mut rng).is_some());
+        // A target that is not a number.
+        let nan = Pose {
+            t: DVec3::new(f64::NAN, 0.0, 0.0),
+            q: DQuat::IDENTITY,
+        };
+        assert!(solve(&c, &base, &nan, &[0.0; 7], &opts, &mut rng).is_none());
+        // A chain without joints reaches its own tip only.
+        let z = Chain::new(&kb_pr2(), "torso_lift_link", "torso_lift_link").unwrap();
+        assert!(solve(&z, &base, &Pose::IDENTITY, &[], &opts, &mut rng).is_some());
+        let away = Pose::from_xyz(0.1, 0.0, 0.0);
+        assert!(solve(&z, &base, &away, &[], &opts, &mut rng).is_none());
+    }
+
     #[test]
     fn rotation_vector_of_known_rotations() {
         let r = rotation_vector(DQuat::from_rotation_y(0.7));
