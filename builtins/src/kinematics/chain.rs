@@ -22,7 +22,7 @@ use crate::pose::Pose;
 use crate::world::objects::Model;
 use crate::world::urdf::{JointKind, ModelDef};
 use envision_interpreter::Atom;
-use rapier3d::glamx::{DQuat, DVec3};
+use rapier3d::glamx::{DMat3, DQuat, DVec3};
 use std::f64::consts::PI;
 
 /// Why a chain cannot be built.
@@ -67,6 +67,12 @@ pub(crate) struct Segment {
     pub(crate) mult: f64,
     /// See `mult`.
     pub(crate) offset: f64,
+    /// `pre` re-expressed for the fast path: each joint frame is turned so
+    /// that its axis is z (`A` with `A z = axis`), so this is
+    /// `A_prevᵀ · pre · A` as a rotation matrix and ...
+    pub(crate) rpre: DMat3,
+    /// ... `A_prevᵀ · pre.t`.
+    pub(crate) tpre: DVec3,
 }
 
 impl Segment {
@@ -76,22 +82,25 @@ impl Segment {
     }
 
     /// Move the frame `(t, r)` through this segment at values `q`: the
-    /// constant transform, then the joint's motion; the joint's world origin
-    /// and axis. The hot loop of IK: no normalisation per step (the drift of
-    /// a few quaternion products is at rounding level, and the tip is
-    /// normalised once).
+    /// constant transform, then the joint's motion about (along) the
+    /// frame's z; the joint's world origin and axis. The hot loop of IK: a
+    /// rotation about z changes two columns of the matrix (12 products),
+    /// far cheaper than a general quaternion or matrix product, and the
+    /// axis is the z column for free.
     #[inline]
-    pub(crate) fn advance(&self, t: &mut DVec3, r: &mut DQuat, q: &[f64]) -> (DVec3, DVec3) {
-        *t += *r * self.pre.t;
-        *r *= self.pre.q;
-        let axis = *r * self.axis;
+    pub(crate) fn advance(&self, t: &mut DVec3, r: &mut DMat3, q: &[f64]) -> (DVec3, DVec3) {
+        *t += *r * self.tpre;
+        *r *= self.rpre;
+        let axis = r.z_axis;
         let origin = *t;
         let v = self.value(q);
         if self.prismatic {
             *t += axis * v;
         } else {
-            let (sn, cs) = (0.5 * v).sin_cos();
-            *r *= DQuat::from_xyzw(self.axis.x * sn, self.axis.y * sn, self.axis.z * sn, cs);
+            let (sn, cs) = v.sin_cos();
+            let (x, y) = (r.x_axis, r.y_axis);
+            r.x_axis = x * cs + y * sn;
+            r.y_axis = y * cs - x * sn;
         }
         (origin, axis)
     }
@@ -137,6 +146,18 @@ pub struct Chain {
     post: Pose,
     /// `post` then `tip_offset`.
     pub(crate) tail: Pose,
+    /// `tail` in the last segment's z-aligned frame (rotation) ...
+    tail_r: DMat3,
+    /// ... and translation.
+    tail_t: DVec3,
+}
+
+/// The rotation taking z onto `axis`.
+fn align(axis: DVec3) -> DMat3 {
+    if axis.length_squared() < 0.5 {
+        return DMat3::IDENTITY;
+    }
+    DMat3::from_quat(DQuat::from_rotation_arc(DVec3::Z, axis))
 }
 
 /// Wrap an angle into (-pi, pi].
@@ -226,6 +247,8 @@ impl Chain {
                             var: 0,
                             mult: 0.0,
                             offset: off,
+                            rpre: DMat3::IDENTITY,
+                            tpre: DVec3::ZERO,
                         };
                         cur = cur.compose(&jd.origin).compose(&s.motion(off));
                         continue;
@@ -242,12 +265,21 @@ impl Chain {
                         var,
                         mult,
                         offset,
+                        rpre: DMat3::IDENTITY,
+                        tpre: DVec3::ZERO,
                     });
                     cur = Pose::IDENTITY;
                 }
             }
         }
-        Ok(Chain {
+        let mut prev = DMat3::IDENTITY;
+        for sg in segs.iter_mut() {
+            let a = align(sg.axis);
+            sg.rpre = prev.transpose() * DMat3::from_quat(sg.pre.q) * a;
+            sg.tpre = prev.transpose() * sg.pre.t;
+            prev = a;
+        }
+        let mut c = Chain {
             base_link,
             tip_link,
             tip_offset: Pose::IDENTITY,
@@ -258,14 +290,33 @@ impl Chain {
             segs,
             post: cur,
             tail: cur,
-        })
+            tail_r: DMat3::IDENTITY,
+            tail_t: DVec3::ZERO,
+        };
+        c.set_tail(cur);
+        Ok(c)
+    }
+
+    /// Set the constant frame after the last joint.
+    fn set_tail(&mut self, tail: Pose) {
+        let a = self.segs.last().map_or(DMat3::IDENTITY, |s| align(s.axis));
+        self.tail = tail;
+        self.tail_r = a.transpose() * DMat3::from_quat(tail.q);
+        self.tail_t = a.transpose() * tail.t;
+    }
+
+    /// The tip pose from the last segment's moved frame.
+    #[inline]
+    fn tip_from(&self, t: DVec3, r: DMat3) -> Pose {
+        let m = r * self.tail_r;
+        Pose::new(t + r * self.tail_t, DQuat::from_mat3(&m))
     }
 
     /// The same chain with a fixed frame `p` (in the tip link's frame)
     /// added after the tip.
     pub fn with_tip_offset(mut self, p: Pose) -> Chain {
         self.tip_offset = p;
-        self.tail = self.post.compose(&p);
+        self.set_tail(self.post.compose(&p));
         self
     }
 
@@ -304,11 +355,11 @@ impl Chain {
     /// Forward kinematics: the world pose of the tip (with its offset) for
     /// the base link at `base_world` and chain values `q`.
     pub fn tip_pose(&self, base_world: &Pose, q: &[f64]) -> Pose {
-        let (mut t, mut r) = (base_world.t, base_world.q);
+        let (mut t, mut r) = (base_world.t, DMat3::from_quat(base_world.q));
         for s in &self.segs {
             s.advance(&mut t, &mut r, q);
         }
-        Pose::new(t + r * self.tail.t, r * self.tail.q)
+        self.tip_from(t, r)
     }
 
     /// Clamp `q` into the limits and wrap the unlimited rotations.
@@ -361,11 +412,11 @@ impl Chain {
         q: &[f64],
         frames: &mut [(DVec3, DVec3)],
     ) -> Pose {
-        let (mut t, mut r) = (base_world.t, base_world.q);
+        let (mut t, mut r) = (base_world.t, DMat3::from_quat(base_world.q));
         for (s, f) in self.segs.iter().zip(frames.iter_mut()) {
             *f = s.advance(&mut t, &mut r, q);
         }
-        Pose::new(t + r * self.tail.t, r * self.tail.q)
+        self.tip_from(t, r)
     }
 }
 

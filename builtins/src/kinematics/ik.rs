@@ -247,14 +247,17 @@ fn error(tip: &Pose, target: &Pose, mode: IkMode) -> ([f64; 6], f64, f64) {
     (e, pe, re)
 }
 
-/// `a += c cᵀ`.
-#[inline]
-fn add_outer(a: &mut Matrix6<f64>, c: &[f64; 6]) {
-    for j in 0..6 {
-        for i in 0..6 {
-            a[(i, j)] += c[i] * c[j];
+/// `J Jᵀ` over the columns not frozen.
+fn gram(cols: &[[f64; 6]], frozen: &[bool]) -> Matrix6<f64> {
+    let mut g = [[0.0f64; 6]; 6];
+    for (c, _) in cols.iter().zip(frozen).filter(|(_, f)| !**f) {
+        for (gj, &cj) in g.iter_mut().zip(c) {
+            for (x, &ci) in gj.iter_mut().zip(c) {
+                *x += ci * cj;
+            }
         }
     }
+    Matrix6::from_fn(|i, j| g[j][i])
 }
 
 #[inline]
@@ -333,12 +336,7 @@ impl Work {
                 let mut dq_ok = false;
                 for _ in 0..3 {
                     if jjt_stale {
-                        jjt = Matrix6::zeros();
-                        for (k, col) in self.cols.iter().enumerate() {
-                            if !self.frozen[k] {
-                                add_outer(&mut jjt, col);
-                            }
-                        }
+                        jjt = gram(&self.cols, &self.frozen);
                         jjt_stale = false;
                     }
                     let mut a = jjt;
