@@ -404,6 +404,14 @@ impl Chain {
         (centre, r)
     }
 
+    /// Can the tip get within `slack` of the world point `p` at all, by
+    /// [`Chain::reach`]? A necessary condition only (limits are not
+    /// considered); what `ik::solve` checks before iterating.
+    pub fn within_reach(&self, base_world: &Pose, p: DVec3, slack: f64) -> bool {
+        let (centre, r) = self.reach();
+        base_world.apply(centre).distance(p) <= r + slack
+    }
+
     /// World origins and axes of every segment's joint and the tip pose
     /// (for Jacobians), written into `frames` (one per segment).
     pub(crate) fn frames(
@@ -506,6 +514,36 @@ pub(crate) mod tests {
         assert_eq!(names(&head), ["head_pan_joint", "head_tilt_joint"]);
         let (_, reach) = arm.reach();
         assert!(reach > 0.8 && reach < 1.5, "{reach}");
+    }
+
+    /// Every configuration's tip lies within the reach bound, and the bound
+    /// is not loose by more than a few centimetres for the PR2 arm.
+    #[test]
+    fn reach_bounds_every_tip_and_is_tight() {
+        let def = kb_pr2();
+        let c = Chain::new(&def, "torso_lift_link", "r_gripper_tool_frame").unwrap();
+        let base = Pose::from_xyz_rpy([0.3, -0.2, 1.0], [0.0, 0.0, 0.7]);
+        let (centre, r) = c.reach();
+        let mut s = 3u64;
+        let mut far: f64 = 0.0;
+        for _ in 0..2000 {
+            let q: Vec<f64> = (0..c.dof())
+                .map(|k| {
+                    let (lo, hi) = (c.lower[k].max(-3.0), c.upper[k].min(3.0));
+                    lo + (hi - lo) * lcg(&mut s)
+                })
+                .collect();
+            let tip = c.tip_pose(&base, &q).t;
+            assert!(c.within_reach(&base, tip, 0.0));
+            far = far.max(base.apply(centre).distance(tip));
+        }
+        // Stretched out (all zero) is the farthest.
+        let straight = base.apply(centre).distance(c.tip_pose(&base, &[0.0; 7]).t);
+        assert!(
+            r - straight < 0.05 && far <= straight + 1e-9,
+            "{r} {straight} {far}"
+        );
+        assert!(!c.within_reach(&base, base.t + DVec3::new(3.0, 0.0, 0.0), 0.01));
     }
 
     #[test]

@@ -159,8 +159,7 @@ pub fn solve_with_stats(
     if !target.t.is_finite() || !target.q.is_finite() {
         return None;
     }
-    let (centre, reach) = chain.reach();
-    if base_world.apply(centre).distance(target.t) > reach + opts.pos_tol {
+    if !chain.within_reach(base_world, target.t, opts.pos_tol) {
         return None;
     }
     let target = Pose::new(target.t, target.q);
