@@ -92,7 +92,8 @@ pub struct VisualDef {
     pub origin: Pose,
     /// The shape (a mesh names its resolved file).
     pub shape: ShapeSpec,
-    /// RGBA colour of its material, when given inline.
+    /// RGBA colour of its material (inline, or a robot-level material
+    /// it names).
     pub color: Option<[f64; 4]>,
 }
 
@@ -340,11 +341,17 @@ pub fn load(
         let mut visuals = Vec::new();
         for v in &l.visual {
             let origin = Pose::from_xyz_rpy(v.origin.xyz.0, v.origin.rpy.0);
-            let color = v
-                .material
-                .as_ref()
-                .and_then(|m| m.color.as_ref())
-                .map(|c| c.rgba.0);
+            // Inline, else the robot-level material of that name.
+            let color = v.material.as_ref().and_then(|m| {
+                m.color.as_ref().map(|c| c.rgba.0).or_else(|| {
+                    robot
+                        .materials
+                        .iter()
+                        .find(|g| g.name == m.name)
+                        .and_then(|g| g.color.as_ref())
+                        .map(|c| c.rgba.0)
+                })
+            });
             match geometry_spec(&v.geometry, &dir, packages) {
                 Ok(ShapeSpec::Mesh(p, s)) if !Path::new(&p).is_file() => {
                     warnings.push(format!("visual mesh {p} of link {} not found", l.name));
