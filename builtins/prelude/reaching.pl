@@ -115,7 +115,8 @@ poses_for_reaching(R, O, P) :-
 
 %% poses_for_seeing(+Robot, +Obj, -BasePose)
 % As poses_for_reaching/3, 0.3 to 1.5 m beyond the base front, each
-% validated by pointing the head at Obj.
+% validated by pointing the head at Obj (look_at/2) and visible/3 from
+% there.
 poses_for_seeing(R, O, P) :-
     '$reach_sampled'(R, O, _, poses_for_seeing/3),
     '$reach_camera'(R, Cam),

@@ -159,8 +159,7 @@ pub fn solve_with_stats(
     if !target.t.is_finite() || !target.q.is_finite() {
         return None;
     }
-    let (centre, reach) = chain.reach();
-    if base_world.apply(centre).distance(target.t) > reach + opts.pos_tol {
+    if !chain.within_reach(base_world, target.t, opts.pos_tol) {
         return None;
     }
     let target = Pose::new(target.t, target.q);
@@ -247,14 +246,17 @@ fn error(tip: &Pose, target: &Pose, mode: IkMode) -> ([f64; 6], f64, f64) {
     (e, pe, re)
 }
 
-/// `a += c cᵀ`.
-#[inline]
-fn add_outer(a: &mut Matrix6<f64>, c: &[f64; 6]) {
-    for j in 0..6 {
-        for i in 0..6 {
-            a[(i, j)] += c[i] * c[j];
+/// `J Jᵀ` over the columns not frozen.
+fn gram(cols: &[[f64; 6]], frozen: &[bool]) -> Matrix6<f64> {
+    let mut g = [[0.0f64; 6]; 6];
+    for (c, _) in cols.iter().zip(frozen).filter(|(_, f)| !**f) {
+        for (gj, &cj) in g.iter_mut().zip(c) {
+            for (x, &ci) in gj.iter_mut().zip(c) {
+                *x += ci * cj;
+            }
         }
     }
+    Matrix6::from_fn(|i, j| g[j][i])
 }
 
 #[inline]
@@ -333,12 +335,7 @@ impl Work {
                 let mut dq_ok = false;
                 for _ in 0..3 {
                     if jjt_stale {
-                        jjt = Matrix6::zeros();
-                        for (k, col) in self.cols.iter().enumerate() {
-                            if !self.frozen[k] {
-                                add_outer(&mut jjt, col);
-                            }
-                        }
+                        jjt = gram(&self.cols, &self.frozen);
                         jjt_stale = false;
                     }
                     let mut a = jjt;
@@ -570,6 +567,43 @@ mod tests {
         );
         assert!(pose.is_none());
         assert!(pos.is_some());
+    }
+
+    /// With the torso (a prismatic joint) the chain has 8 variables.
+    #[test]
+    fn chain_with_the_torso_solves_too() {
+        let c = Chain::new(&kb_pr2(), "base_footprint", "r_gripper_tool_frame").unwrap();
+        assert_eq!(c.dof(), 8);
+        assert!(c.segs[0].prismatic);
+        let (ok, st) = success_rate(&c, IkMode::Pose, 300);
+        println!("with torso: {ok}/300, {st:?}");
+        assert!(ok >= 298, "{ok}/300");
+    }
+
+    #[test]
+    fn odd_inputs_do_not_panic() {
+        let c = arm();
+        let base = Pose::IDENTITY;
+        let opts = IkOptions::default();
+        let mut rng = Rng::seeded(4);
+        let target = c.tip_pose(&base, &[0.1, 0.3, -0.4, -1.2, 0.0, -0.8, 0.0]);
+        // A seed of the wrong length is padded with zeros or cut.
+        assert!(solve(&c, &base, &target, &[], &opts, &mut rng).is_some());
+        assert!(solve(&c, &base, &target, &[0.0; 12], &opts, &mut rng).is_some());
+        // A seed with NaN or outside the limits.
+        let bad = [f64::NAN, 9.0, -9.0, 9.0, 1e9, -9.0, f64::INFINITY];
+        assert!(solve(&c, &base, &target, &bad, &opts, &mut rng).is_some());
+        // A target that is not a number.
+        let nan = Pose {
+            t: DVec3::new(f64::NAN, 0.0, 0.0),
+            q: DQuat::IDENTITY,
+        };
+        assert!(solve(&c, &base, &nan, &[0.0; 7], &opts, &mut rng).is_none());
+        // A chain without joints reaches its own tip only.
+        let z = Chain::new(&kb_pr2(), "torso_lift_link", "torso_lift_link").unwrap();
+        assert!(solve(&z, &base, &Pose::IDENTITY, &[], &opts, &mut rng).is_some());
+        let away = Pose::from_xyz(0.1, 0.0, 0.0);
+        assert!(solve(&z, &base, &away, &[], &opts, &mut rng).is_none());
     }
 
     #[test]

@@ -15,8 +15,11 @@ use crate::predicates::{ctx, with_world_ref, ws};
 use crate::reaching::grasps::Grasp;
 use crate::reaching::reach::{self, Arm};
 use crate::reaching::stand;
+use crate::seeing::backend;
+use crate::seeing::camera::Camera;
+use crate::seeing::visibility::{self, SeeingCache};
 use crate::terms::{self, atom, num};
-use crate::world::snapshots::WorldState;
+use crate::world::snapshots::{PhysicsFlags, WorldState};
 use crate::world::{Target, World};
 use envision_interpreter::library::system::Rng;
 use envision_interpreter::library::type_check::list_items;
@@ -276,6 +279,38 @@ fn look_at(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     Ok(true)
 }
 
+/// Does the robot, its head pointed at object `o` (the centre of its
+/// box), see it: `visible/3`'s test (CRAM's visibility fraction at least
+/// `visibility_threshold`) from the camera at the head chain's tip, with
+/// the `camera` and `renderer` flags? No GPU when the flag says `gpu` is
+/// `existence_error(gpu_adapter, Reason)`, as for `visible/3`.
+fn sees(w: &World, r: usize, o: usize, cam: &Chain, flags: &PhysicsFlags) -> PResult<bool> {
+    let at = w.target_box(Target::Object(o)).center();
+    let Some(q) = head_for(w, r, cam, at) else {
+        return Ok(false);
+    };
+    let mut w2 = w.clone();
+    cam.write(&mut w2.models[r], &q);
+    let pose = cam.tip_pose(&cam.base_pose(&w2.models[r]), &q);
+    let (width, height, vfov, near, far) = flags.camera;
+    let camera = Camera {
+        pose,
+        width: width.clamp(1, u32::MAX as i64) as u32,
+        height: height.clamp(1, u32::MAX as i64) as u32,
+        vfov,
+        near,
+        far,
+    };
+    // A cache of its own: every candidate is a world state of its own,
+    // seen once.
+    let mut cache = SeeingCache::default();
+    let f = backend::with_renderer(flags.renderer, |rd| {
+        visibility::visibility(&w2, &camera, Target::Object(o), rd, &mut cache)
+    })
+    .map_err(|e| PrologError::existence_err("gpu_adapter", Cell::Atom(Atom::new(&e))))?;
+    Ok(f >= flags.visibility_threshold)
+}
+
 /// The sampler's state between answers.
 struct Sampling {
     tries: i64,
@@ -312,7 +347,8 @@ fn sample_bases(
         None => (0, 0),
     };
     let cur = ws(m).current;
-    let max = ws(m).flags.max_location_samples;
+    let flags = ws(m).flags.clone();
+    let max = flags.max_location_samples;
     let world = ws(m).worlds[cur].clone();
     let r = robot(m, &world, args[0])?;
     let Some(o) = object(m, &world, args[1])? else {
@@ -338,7 +374,7 @@ fn sample_bases(
                     let rng = m.ext::<Rng>();
                     reach::reachable(&w2, r, o, arms, gs, rng)
                 }
-                Check::See(cam) => head_for(&w2, r, cam, w2.object_pose(o).t).is_some(),
+                Check::See(cam) => sees(&w2, r, o, cam, &flags)?,
             }
         };
         if !ok {
@@ -373,7 +409,8 @@ fn poses_for_reaching(
     )
 }
 
-/// `'$poses_for_seeing'(+Robot, +O, +Camera, -BasePose)`.
+/// `'$poses_for_seeing'(+Robot, +O, +Camera, -BasePose)`: validated by
+/// pointing the head at O and `visible/3`'s test.
 fn poses_for_seeing(
     m: &mut Machine,
     args: &[Cell],
