@@ -7,7 +7,7 @@
 //! kinematics tests' (ik_real_pr2.rs). Without the data folder the test
 //! says "skipped" and passes without checking.
 
-use envision_builtins::embed::{engine, holds, query};
+use envision_builtins::embed::{engine, holds};
 use envision_interpreter::Machine;
 use std::path::PathBuf;
 
