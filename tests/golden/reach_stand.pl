@@ -55,3 +55,12 @@ rounded(pose([X, Y, Z], _), Yaw0, [RX, RY, RZ, RYaw]) :-
 sampled(Pred, Seed, O, Ps) :-
     set_random(seed(Seed)),
     findall(P, call(Pred, pr2, O, P), Ps).
+
+%   in_room(+BasePose): the base's footprint lies inside the room, on the floor
+%   (kb/models/kitchen.urdf: the floor spans x -2.6..2.6, y -2.1..2.1; the north wall's
+%   inner face is y = 2.0, the west wall's x = -2.5); the PR2's base is 0.67 m square, so
+%   its centre keeps 0.33 m from the floor's edges.
+in_room(P) :-
+    pose_xyz_yaw(P, X, Y, _, _),
+    X > -2.5, X < 2.6 - 0.33,
+    Y > -2.1 + 0.33, Y < 2.0.

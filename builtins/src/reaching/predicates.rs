@@ -367,7 +367,7 @@ fn sample_bases(
             [g.float(), g.float(), g.float()]
         };
         let base = stand::candidate(at, front, z, band, u);
-        let ok = stand::base_free(&world, r, &base) && {
+        let ok = stand::base_supported(&world, r, &base) && stand::base_free(&world, r, &base) && {
             let w2 = stand::moved(&world, r, &base);
             match &check {
                 Check::Reach(arms, gs) => {

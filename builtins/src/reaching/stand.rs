@@ -11,7 +11,8 @@
 //! at most [`YAW_JITTER`]). The base links (those reached from the root
 //! through fixed and continuous joints only: the PR2's base, casters and
 //! wheels, not the torso, arms or head, which move anyway) must then be
-//! free of the world.
+//! free of the world, and stand on it: ground under the footprint's centre
+//! and corners at the base's height (no pose past the floor's edge).
 
 use crate::geometry;
 use crate::pose::Pose;
@@ -74,6 +75,44 @@ pub fn base_free(w: &World, robot: usize, base: &Pose) -> bool {
         })
     })
 }
+
+/// Does the robot stand on something with the base at `base`? Under the
+/// centre and each corner of the base links' footprint a surface of the
+/// world (not of the robot) must lie within [`GROUND_TOLERANCE`] of the
+/// base's height: a pose past the floor's edge, or beyond a wall where no
+/// floor is, is not a place to stand.
+pub fn base_supported(w: &World, robot: usize, base: &Pose) -> bool {
+    let bb = base_box(w, robot);
+    if bb.is_empty() {
+        return true;
+    }
+    let own = w.target_bodies(crate::world::Target::Model(robot));
+    let others: Vec<BodyId> = w
+        .bodies()
+        .into_iter()
+        .filter(|b| !own.contains(b))
+        .collect();
+    let z = base.t.z;
+    let c = bb.center();
+    let points = [
+        (c.x, c.y),
+        (bb.min.x, bb.min.y),
+        (bb.min.x, bb.max.y),
+        (bb.max.x, bb.min.y),
+        (bb.max.x, bb.max.y),
+    ];
+    points.iter().all(|&(x, y)| {
+        let p = base.apply(DVec3::new(x, y, 0.0));
+        others.iter().any(|&b| {
+            w.body_box(b).min.z <= z + GROUND_TOLERANCE
+                && geometry::surface_below(w, b, p.x, p.y, z + GROUND_TOLERANCE)
+                    .is_some_and(|s| (s - z).abs() <= GROUND_TOLERANCE)
+        })
+    })
+}
+
+/// How far the ground under a base may lie from the base's height, metres.
+pub const GROUND_TOLERANCE: f64 = 0.02;
 
 /// A candidate base pose for a robot whose base front is `front` metres
 /// ahead of its base frame, to stand around `at` (only x and y count) at a
