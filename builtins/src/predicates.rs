@@ -996,7 +996,8 @@ fn set_physics_flag(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
             let fov = terms::positive(m, m.heap.cell(a + 2))?;
             let near = terms::positive(m, m.heap.cell(a + 3))?;
             let far = terms::positive(m, m.heap.cell(a + 4))?;
-            if fov >= std::f64::consts::PI || far <= near {
+            // At most 16384 pixels a side: an image is allocated per render.
+            if fov >= std::f64::consts::PI || far <= near || ints.iter().any(|&n| n > 16384) {
                 return Err(bad());
             }
             ws(m).flags.camera = (ints[0], ints[1], fov, near, far);

@@ -180,3 +180,56 @@ fn ten_objects_share_one_full_render() {
     run(&mut m, "visibility(pr2, b0, F), F > 0.5");
     assert_eq!(m.ext::<SeeingCache>().full_renders - before, used + 1);
 }
+
+/// Pixels of `id` that touch a pixel of another id (4-neighbours).
+fn border(img: &envision_builtins::seeing::image::IdImage, id: u32) -> usize {
+    let (w, h) = (img.width as i64, img.height as i64);
+    let mut n = 0;
+    for v in 0..h {
+        for u in 0..w {
+            if img.id(u as u32, v as u32) != id {
+                continue;
+            }
+            let edge = [(1, 0), (-1, 0), (0, 1), (0, -1)].iter().any(|(du, dv)| {
+                let (x, y) = (u + du, v + dv);
+                x < 0 || y < 0 || x >= w || y >= h || img.id(x as u32, y as u32) != id
+            });
+            n += edge as usize;
+        }
+    }
+    n
+}
+
+#[test]
+fn gpu_and_cpu_agree_within_border_pixels() {
+    use envision_builtins::seeing::gpu::GpuRenderer;
+    let mut gpu = match GpuRenderer::new() {
+        Ok(g) => g,
+        Err(e) => {
+            use std::io::Write;
+            let _ = writeln!(std::io::stderr(), "skipped: no GPU renderer ({e})");
+            return;
+        }
+    };
+    let mut m = kitchen();
+    run(&mut m, "set_joint_state(pr2, head_tilt_joint, 0.45)");
+    run(&mut m, "set_joint_state(pr2, head_pan_joint, 0.35)");
+    let w = world(&mut m);
+    let cam = camera(&w, "pr2", "wide_stereo_optical_frame", 0.1);
+    let scene = Scene::of_world(&w);
+    let c = CpuRenderer.render_ids(&scene, &cam, None);
+    let g = gpu.render_ids(&scene, &cam, None);
+    let (cc, gc) = (c.counts(), g.counts());
+    let mut ids: Vec<u32> = cc.keys().chain(gc.keys()).copied().collect();
+    ids.sort();
+    ids.dedup();
+    for id in ids {
+        let (a, b) = (*cc.get(&id).unwrap_or(&0), *gc.get(&id).unwrap_or(&0));
+        let allow = border(&c, id).max(border(&g, id)).max(4);
+        assert!(
+            a.abs_diff(b) <= allow,
+            "id {id} ({:?}): cpu {a}, gpu {b}, border {allow}",
+            scene.body_of(id)
+        );
+    }
+}

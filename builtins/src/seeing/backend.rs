@@ -58,3 +58,25 @@ pub fn resolved(choice: &str) -> Result<&'static str, String> {
         Err(_) => Ok("cpu"),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_flag_picks_the_renderer() {
+        assert_eq!(with_renderer("cpu", |r| r.name()), Ok("cpu"));
+        assert_eq!(resolved("cpu"), Ok("cpu"));
+        // `gpu` renders on the GPU or says why not; `auto` always renders,
+        // on the GPU exactly when `gpu` can.
+        let gpu = with_renderer("gpu", |r| r.name());
+        assert_eq!(gpu.clone(), resolved("gpu"));
+        match &gpu {
+            Ok(n) => assert_eq!(*n, "gpu"),
+            Err(e) => assert!(!e.is_empty()),
+        }
+        let auto = with_renderer("auto", |r| r.name()).expect("auto always renders");
+        assert_eq!(auto, if gpu.is_ok() { "gpu" } else { "cpu" });
+        assert_eq!(resolved("auto"), Ok(auto));
+    }
+}
