@@ -526,4 +526,53 @@ mod tests {
         visibility(&w2, &c, Target::Object(3), &mut CpuRenderer, &mut cache);
         assert_eq!(cache.full_renders, 2);
     }
+
+    #[test]
+    fn the_cache_fills_windows_with_the_full_render() {
+        let w = world(vec![
+            obj("a", ShapeSpec::Sphere(0.3), [2.0, 0.3, 0.0]),
+            obj("b", ShapeSpec::Box(0.2, 0.8, 0.4), [2.5, -0.2, 0.1]),
+            obj("c", ShapeSpec::Cylinder(0.1, 0.6), [1.5, 0.0, -0.2]),
+        ]);
+        let c = cam_at([0.0; 3], [1.0, 0.0, 0.0]);
+        let scene = Scene::of_world(&w);
+        let full = CpuRenderer.render_ids(&scene, &c, None);
+        let mut cache = SeeingCache::default();
+        let wins = [
+            PixelRect {
+                x0: 10,
+                y0: 20,
+                x1: 150,
+                y1: 90,
+            },
+            PixelRect {
+                x0: 100,
+                y0: 50,
+                x1: 300,
+                y1: 180,
+            },
+            PixelRect {
+                x0: 120,
+                y0: 60,
+                x1: 140,
+                y1: 70,
+            },
+        ];
+        for (k, win) in wins.iter().enumerate() {
+            let img = cache.full(&mut CpuRenderer, &scene, &c, *win).clone();
+            for v in 0..200 {
+                for u in 0..320 {
+                    let i = v as usize * 320 + u as usize;
+                    if wins[..=k].iter().any(|r| r.contains(u, v)) {
+                        assert_eq!(img.ids[i], full.ids[i], "{u},{v}");
+                        assert_eq!(img.depth[i], full.depth[i]);
+                    } else {
+                        assert_eq!(img.ids[i], BACKGROUND);
+                    }
+                }
+            }
+        }
+        // The third window lies inside the second: no render for it.
+        assert_eq!(cache.full_renders, 2);
+    }
 }
