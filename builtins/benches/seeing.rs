@@ -1,7 +1,8 @@
 //! Criterion benchmarks of seeing (issue 4): `visible/3` at 320x200 on the
-//! CPU renderer through the Rust API, with a cold cache (a full-render
-//! window, a solo render) and a warm one (the full render cached: the solo
-//! render only), the same through Prolog, and full renders of the kitchen
+//! CPU renderer through the Rust API, with a cold cache (a fresh engine: a
+//! full-render window, a solo render), a world state new to a full cache,
+//! and a warm cache (the full render cached: the solo render only), the
+//! same through Prolog, and full renders of the kitchen
 //! and of 50 objects. The scene is the repository's kb/kitchen.pl.
 
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -102,7 +103,31 @@ fn benches(c: &mut Criterion) {
             ))
         })
     });
+    // A world state the cache has not seen (the cup moved by a micrometre
+    // each time), in an engine whose cache is full: what a projection
+    // asking at each new time point pays.
+    let mut moved = w.clone();
+    let Target::Object(ci) = cup else {
+        unreachable!()
+    };
+    let mut step = 0u64;
     let mut cache = SeeingCache::default();
+    c.bench_function(
+        "visible/3 cup from the PR2, 320x200 cpu, new world state",
+        |b| {
+            b.iter(|| {
+                step += 1;
+                moved.objects[ci].pose.t.x = -1.2 + 1e-6 * (step % 1000) as f64;
+                black_box(visibility::visibility(
+                    &moved,
+                    &pc,
+                    cup,
+                    &mut CpuRenderer,
+                    &mut cache,
+                ))
+            })
+        },
+    );
     visibility::visibility(&w, &pc, cup, &mut CpuRenderer, &mut cache);
     c.bench_function("visible/3 cup from the PR2, 320x200 cpu, warm cache", |b| {
         b.iter(|| {

@@ -36,6 +36,39 @@ pub trait IdRenderer: Send {
     /// pixels inside it need be rendered; the others are left empty (id 0).
     fn render_ids(&mut self, scene: &Scene, cam: &Camera, window: Option<PixelRect>) -> IdImage;
 
+    /// Render the ids of `scene` inside `window` into `img` (an image of
+    /// the camera's size): every pixel of the window is set (id 0 and
+    /// infinite depth where nothing is seen), the others are left as they
+    /// are. The default renders and copies the window; a back end may
+    /// write in place (no whole image allocated per call).
+    fn render_into(&mut self, scene: &Scene, cam: &Camera, window: PixelRect, img: &mut IdImage) {
+        let r = self.render_ids(scene, cam, Some(window));
+        let w = img.width as usize;
+        for v in window.y0..window.y1.min(img.height) {
+            let a = v as usize * w + window.x0.min(img.width) as usize;
+            let b = v as usize * w + window.x1.min(img.width) as usize;
+            img.ids[a..b].copy_from_slice(&r.ids[a..b]);
+            img.depth[a..b].copy_from_slice(&r.depth[a..b]);
+        }
+    }
+
+    /// How many pixels inside `window` show a body of `scene` (a solo
+    /// render's pixel count). The default renders and counts; a back end
+    /// may count without building a whole image.
+    fn count_ids(&mut self, scene: &Scene, cam: &Camera, window: PixelRect) -> usize {
+        let img = self.render_ids(scene, cam, Some(window));
+        let w = img.width as usize;
+        (window.y0..window.y1.min(img.height))
+            .map(|v| {
+                let row = &img.ids[v as usize * w..(v as usize + 1) * w];
+                row[window.x0.min(img.width) as usize..window.x1.min(img.width) as usize]
+                    .iter()
+                    .filter(|&&i| i != image::BACKGROUND)
+                    .count()
+            })
+            .sum()
+    }
+
     /// A short name for messages and benchmarks (`cpu`, `gpu`).
     fn name(&self) -> &'static str;
 }

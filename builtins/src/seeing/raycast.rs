@@ -222,6 +222,25 @@ fn rect(cam: &Camera, window: Option<PixelRect>) -> PixelRect {
     }
 }
 
+/// Rows per rayon task: at least [`MIN_TASK_PIXELS`] pixels of the window,
+/// so that a small window (an object's few hundred pixels) is cast on one
+/// thread instead of paying for waking the others.
+fn min_rows(r: PixelRect) -> usize {
+    let w = (r.x1 - r.x0).max(1) as usize;
+    MIN_TASK_PIXELS.div_ceil(w)
+}
+
+/// Is the window big enough to share out (two tasks' worth)? Below that
+/// the calling thread casts alone: handing a job to rayon's pool and
+/// waiting for it costs more than a few hundred rays when the cores are
+/// busy.
+fn parallel(r: PixelRect) -> bool {
+    ((r.x1 - r.x0) as usize) * ((r.y1 - r.y0) as usize) >= 2 * MIN_TASK_PIXELS
+}
+
+/// The smallest piece of work worth handing to another thread, pixels.
+pub const MIN_TASK_PIXELS: usize = 2048;
+
 impl CpuRenderer {
     /// Render the ids of an already prepared scene.
     pub fn render_prepared(
@@ -231,26 +250,48 @@ impl CpuRenderer {
         window: Option<PixelRect>,
     ) -> IdImage {
         let mut img = IdImage::new(cam.width, cam.height);
-        let r = rect(cam, window);
-        if r.is_empty() {
-            return img;
+        self.render_prepared_into(prep, cam, rect(cam, window), &mut img);
+        img
+    }
+
+    /// Set every pixel of `window` of `img` (the camera's size) from the
+    /// prepared scene.
+    pub fn render_prepared_into(
+        &self,
+        prep: &Prepared,
+        cam: &Camera,
+        window: PixelRect,
+        img: &mut IdImage,
+    ) {
+        let r = rect(cam, Some(window));
+        if r.is_empty() || img.width != cam.width || img.height != cam.height {
+            return;
         }
         let w = cam.width as usize;
         let (y0, y1) = (r.y0 as usize, r.y1 as usize);
-        img.ids[y0 * w..y1 * w]
-            .par_chunks_mut(w)
-            .zip(img.depth[y0 * w..y1 * w].par_chunks_mut(w))
-            .enumerate()
-            .for_each(|(k, (ids, depth))| {
-                let v = (y0 + k) as u32;
-                for u in r.x0..r.x1 {
-                    if let Some(h) = prep.cast(cam, u, v) {
-                        ids[u as usize] = h.id;
-                        depth[u as usize] = h.depth;
-                    }
-                }
-            });
-        img
+        let row = |k: usize, ids: &mut [u32], depth: &mut [f32]| {
+            let v = (y0 + k) as u32;
+            for u in r.x0..r.x1 {
+                let (id, d) = match prep.cast(cam, u, v) {
+                    Some(h) => (h.id, h.depth),
+                    None => (BACKGROUND, f32::INFINITY),
+                };
+                ids[u as usize] = id;
+                depth[u as usize] = d;
+            }
+        };
+        let (ids, depth) = (&mut img.ids[y0 * w..y1 * w], &mut img.depth[y0 * w..y1 * w]);
+        if parallel(r) {
+            ids.par_chunks_mut(w)
+                .zip(depth.par_chunks_mut(w))
+                .enumerate()
+                .with_min_len(min_rows(r))
+                .for_each(|(k, (ids, depth))| row(k, ids, depth));
+        } else {
+            for (k, (ids, depth)) in ids.chunks_mut(w).zip(depth.chunks_mut(w)).enumerate() {
+                row(k, ids, depth);
+            }
+        }
     }
 
     /// A picture for people: each item's colour, shaded by how squarely
@@ -290,6 +331,30 @@ impl IdRenderer for CpuRenderer {
     fn render_ids(&mut self, scene: &Scene, cam: &Camera, window: Option<PixelRect>) -> IdImage {
         let prep = Prepared::new(scene);
         self.render_prepared(&prep, cam, window)
+    }
+
+    fn render_into(&mut self, scene: &Scene, cam: &Camera, window: PixelRect, img: &mut IdImage) {
+        let prep = Prepared::new(scene);
+        self.render_prepared_into(&prep, cam, window, img);
+    }
+
+    fn count_ids(&mut self, scene: &Scene, cam: &Camera, window: PixelRect) -> usize {
+        let prep = Prepared::new(scene);
+        let r = rect(cam, Some(window));
+        let row = |v: u32| {
+            (r.x0..r.x1)
+                .filter(|&u| prep.cast(cam, u, v).is_some())
+                .count()
+        };
+        if parallel(r) {
+            (r.y0..r.y1)
+                .into_par_iter()
+                .with_min_len(min_rows(r))
+                .map(row)
+                .sum()
+        } else {
+            (r.y0..r.y1).map(row).sum()
+        }
     }
 
     fn name(&self) -> &'static str {
@@ -491,5 +556,26 @@ mod tests {
         let t = cylinder_toi(Vec3::new(0.0, 1.0, 0.0), -Vec3::Y, h, r, 10.0).expect("a hit");
         assert!((t - (1.0 - h)).abs() < 1e-6);
         assert!(cylinder_toi(Vec3::new(0.0, 1.0, 0.0), -Vec3::Y, h, r, 0.5).is_none());
+    }
+
+    #[test]
+    fn counting_equals_rendering_and_counting() {
+        let s = Scene {
+            items: vec![
+                item(ShapeSpec::Box(0.2, 0.4, 0.3), DVec3::new(2.1, 0.1, 0.0), 0),
+                item(ShapeSpec::Cylinder(0.1, 0.5), DVec3::new(3.0, 0.3, -0.2), 1),
+            ],
+        };
+        let c = along_x();
+        let win = PixelRect {
+            x0: 90,
+            y0: 40,
+            x1: 200,
+            y1: 130,
+        };
+        let img = CpuRenderer.render_ids(&s, &c, Some(win));
+        let n = img.ids.iter().filter(|&&i| i != BACKGROUND).count();
+        assert!(n > 100);
+        assert_eq!(CpuRenderer.count_ids(&s, &c, win), n);
     }
 }

@@ -101,6 +101,8 @@ struct Entry {
 #[derive(Default)]
 pub struct SeeingCache {
     entries: Vec<Entry>,
+    /// An image for solo renders, reused between calls.
+    scratch: Option<IdImage>,
     /// Calls made to a renderer for full-scene pixels (for tests and
     /// benchmarks: a warm cache makes none).
     pub full_renders: usize,
@@ -113,7 +115,8 @@ impl SeeingCache {
     }
 
     /// The full render of `scene` from `cam`, complete at least inside
-    /// `win` (pixels outside the windows asked for so far are empty).
+    /// `win` (pixels outside the windows asked for so far hold nothing
+    /// meaningful).
     pub fn full(
         &mut self,
         r: &mut dyn IdRenderer,
@@ -128,16 +131,30 @@ impl SeeingCache {
                 self.entries.push(e);
             }
             None => {
-                if self.entries.len() >= CACHE_ENTRIES {
-                    self.entries.remove(0);
-                }
                 let n = cam.width as usize * cam.height as usize;
-                self.entries.push(Entry {
-                    key,
-                    _scene: scene.clone(),
-                    image: IdImage::new(cam.width, cam.height),
-                    done: vec![false; n],
-                });
+                // The oldest entry's buffers are reused when the cache is
+                // full (a fresh allocation of a whole image costs more in
+                // page faults than a small window costs to cast).
+                let e = if self.entries.len() >= CACHE_ENTRIES {
+                    let mut e = self.entries.remove(0);
+                    e.key = key;
+                    e._scene = scene.clone();
+                    if e.image.width == cam.width && e.image.height == cam.height {
+                        e.done.fill(false);
+                    } else {
+                        e.image = IdImage::new(cam.width, cam.height);
+                        e.done = vec![false; n];
+                    }
+                    e
+                } else {
+                    Entry {
+                        key,
+                        _scene: scene.clone(),
+                        image: IdImage::new(cam.width, cam.height),
+                        done: vec![false; n],
+                    }
+                };
+                self.entries.push(e);
             }
         }
         let last = self.entries.len() - 1;
@@ -162,16 +179,12 @@ impl SeeingCache {
         }
         if let Some(m) = miss {
             self.full_renders += 1;
-            let img = r.render_ids(scene, cam, Some(m));
+            // Pixels of `m` already held are rendered again, to the same
+            // values (same renderer, same scene, same camera).
+            r.render_into(scene, cam, m, &mut e.image);
             for v in m.y0..m.y1 {
-                for u in m.x0..m.x1 {
-                    let k = v as usize * w + u as usize;
-                    if !e.done[k] {
-                        e.image.ids[k] = img.ids[k];
-                        e.image.depth[k] = img.depth[k];
-                        e.done[k] = true;
-                    }
-                }
+                let k = v as usize * w;
+                e.done[k + m.x0 as usize..k + m.x1 as usize].fill(true);
             }
         }
         &e.image
@@ -278,8 +291,7 @@ pub fn solo_count(w: &World, cam: &Camera, t: Target, r: &mut dyn IdRenderer) ->
         return 0;
     };
     let solo = Scene::of_bodies(w, &bodies);
-    let img = r.render_ids(&solo, &turned, Some(win));
-    count_in(&img, win, |i| i != BACKGROUND)
+    r.count_ids(&solo, &turned, win)
 }
 
 /// O's visible pixels in the full render from `cam`.
@@ -339,7 +351,11 @@ pub fn occluders(
     let Some(win) = window_of(cam, w, &bodies) else {
         return Vec::new();
     };
-    let solo = r.render_ids(&Scene::of_bodies(w, &bodies), cam, Some(win));
+    let mut solo = match cache.scratch.take() {
+        Some(img) if img.width == cam.width && img.height == cam.height => img,
+        _ => IdImage::new(cam.width, cam.height),
+    };
+    r.render_into(&Scene::of_bodies(w, &bodies), cam, win, &mut solo);
     let (scene, mask) = scene_and_mask(w, &bodies);
     let full = cache.full(r, &scene, cam, win);
     let mut hit = vec![false; scene.items.len() + 1];
@@ -357,6 +373,7 @@ pub fn occluders(
             }
         }
     }
+    cache.scratch = Some(solo);
     let mut out: Vec<BodyId> = (1..hit.len())
         .filter(|&i| hit[i])
         .filter_map(|i| scene.body_of(i as u32))
