@@ -578,4 +578,52 @@ mod tests {
         assert!(n > 100);
         assert_eq!(CpuRenderer.count_ids(&s, &c, win), n);
     }
+
+    /// Only `render_ids`: the trait's provided `render_into` and
+    /// `count_ids` (what a back end without its own gets).
+    struct Plain;
+    impl IdRenderer for Plain {
+        fn render_ids(&mut self, s: &Scene, c: &Camera, w: Option<PixelRect>) -> IdImage {
+            CpuRenderer.render_ids(s, c, w)
+        }
+        fn name(&self) -> &'static str {
+            "plain"
+        }
+    }
+
+    #[test]
+    fn provided_methods_agree_with_the_cpu_ones() {
+        let s = Scene {
+            items: vec![
+                item(ShapeSpec::Sphere(0.3), DVec3::new(2.0, 0.2, 0.0), 0),
+                item(
+                    ShapeSpec::Cylinder(0.1, 0.5),
+                    DVec3::new(3.0, -0.3, -0.2),
+                    1,
+                ),
+            ],
+        };
+        let c = along_x();
+        let win = PixelRect {
+            x0: 30,
+            y0: 10,
+            x1: 250,
+            y1: 170,
+        };
+        // Both start from the same stale image: the window is overwritten
+        // everywhere, the rest kept.
+        let mut stale = IdImage::new(320, 200);
+        stale.ids.fill(7);
+        let (mut a, mut b) = (stale.clone(), stale);
+        CpuRenderer.render_into(&s, &c, win, &mut a);
+        Plain.render_into(&s, &c, win, &mut b);
+        assert_eq!(a, b);
+        assert_eq!(a.id(0, 0), 7);
+        assert_eq!(a.id(31, 11), BACKGROUND);
+        assert_eq!(
+            CpuRenderer.count_ids(&s, &c, win),
+            Plain.count_ids(&s, &c, win)
+        );
+        assert!(Plain.count_ids(&s, &c, win) > 1000);
+    }
 }
