@@ -43,6 +43,9 @@ pub trait IdRenderer: Send {
     /// write in place (no whole image allocated per call).
     fn render_into(&mut self, scene: &Scene, cam: &Camera, window: PixelRect, img: &mut IdImage) {
         let r = self.render_ids(scene, cam, Some(window));
+        if (r.width, r.height) != (img.width, img.height) {
+            return;
+        }
         let w = img.width as usize;
         for v in window.y0..window.y1.min(img.height) {
             let a = v as usize * w + window.x0.min(img.width) as usize;
