@@ -14,7 +14,7 @@ moved(DX, DY, pose([X, Y, 0.98], Q)) :-
 % A flat board kept out of the way until a query puts it between the
 % camera and the cup.
 :- spawn(board, board, box(0.3, 0.02, 0.3), pose([3, 3, 0.15], [0, 0, 0, 1]), [static(true)]).
-between(pose([-1.2, 1.25, 0.98], [0, 0, 0, 1])).
+screen_pose(pose([-1.2, 1.25, 0.98], [0, 0, 0, 1])).
 
 r(F, R) :- R is round(F * 1000) / 1000.
 
