@@ -13,10 +13,11 @@
 //! Mimic joints on the path: when the joint they follow is one of the
 //! chain's own joints they move with it (value = multiplier · source +
 //! offset, and the Jacobian column of the source gains their contribution);
-//! when it is not, they are folded as fixed at the value they take with
-//! their source at 0 (the offset). A chain has no model state, so "the
-//! current value of a joint outside the chain" is not something it can
-//! know; no PR2 arm or head chain has a mimic joint on its path.
+//! when it is not, they are folded as fixed: at the value they take for a
+//! given joint vector with [`Chain::new_at`] (a model's current values),
+//! at their value with the source at 0 with [`Chain::new`] (a chain holds
+//! no model state). No PR2 arm or head chain has a mimic joint on its
+//! path.
 
 use crate::pose::Pose;
 use crate::world::objects::Model;
@@ -174,8 +175,22 @@ pub fn wrap_angle(a: f64) -> f64 {
 }
 
 impl Chain {
-    /// The chain of `def` from link `base` to link `tip` (names).
+    /// The chain of `def` from link `base` to link `tip` (names). Mimic
+    /// joints whose master is outside the chain are fixed at their value
+    /// with the master at 0 (see [`Chain::new_at`]).
     pub fn new(def: &ModelDef, base: &str, tip: &str) -> Result<Chain, ChainError> {
+        Chain::new_at(def, base, tip, &[])
+    }
+
+    /// [`Chain::new`], with the mimic joints whose master is outside the
+    /// chain fixed at the values they take for `joints` (a model's joint
+    /// vector, e.g. `model.joints`; a master it lacks counts as 0).
+    pub fn new_at(
+        def: &ModelDef,
+        base: &str,
+        tip: &str,
+        joints_now: &[f64],
+    ) -> Result<Chain, ChainError> {
         let link = |n: &str| {
             def.link_index
                 .get(&Atom::new(n))
@@ -239,7 +254,8 @@ impl Chain {
                 (_, Some((src, mult, off))) => match joints.iter().position(|&x| x == src) {
                     Some(v) => Some((v, mult, off)),
                     None => {
-                        // Folded as fixed at its value with the source at 0.
+                        // Folded as fixed at its value for `joints_now`.
+                        let v = joints_now.get(src).copied().unwrap_or(0.0) * mult + off;
                         let s = Segment {
                             pre: Pose::IDENTITY,
                             axis: jd.axis,
@@ -250,7 +266,7 @@ impl Chain {
                             rpre: DMat3::IDENTITY,
                             tpre: DVec3::ZERO,
                         };
-                        cur = cur.compose(&jd.origin).compose(&s.motion(off));
+                        cur = cur.compose(&jd.origin).compose(&s.motion(v));
                         continue;
                     }
                 },
@@ -615,5 +631,17 @@ pub(crate) mod tests {
         let full = def.forward_kinematics(&model.base, &model.joints);
         let got = f.tip_pose(&model.links[f.base_link], &[]);
         assert!(close(&got, &full[f.tip_link]));
+        // ... or at the master's current value, given the model's joints.
+        c.write(&mut model, &[0.3]);
+        let g = Chain::new_at(
+            &def,
+            "r_gripper_l_finger_link",
+            "r_gripper_l_finger_tip_link",
+            &model.joints,
+        )
+        .unwrap();
+        let got = g.tip_pose(&model.links[g.base_link], &[]);
+        assert!(close(&got, &model.links[g.tip_link]));
+        assert!(!close(&got, &f.tip_pose(&model.links[f.base_link], &[])));
     }
 }
