@@ -606,6 +606,42 @@ mod tests {
         assert!(solve(&z, &base, &away, &[], &opts, &mut rng).is_none());
     }
 
+    /// The kitchen's PR2 (kb/kitchen.pl: at (-1, 0, 0) facing +y, every
+    /// joint at 0): a front grasp of something on the table 0.6 m ahead of
+    /// it, in front of its right shoulder, is solved from its current
+    /// state; the same 3 m ahead is not.
+    #[test]
+    fn kitchen_pr2_reaches_a_front_grasp_on_the_table() {
+        use crate::world::objects::Model;
+        use envision_interpreter::Atom;
+        let def = kb_pr2();
+        let c = Chain::new(&def, "torso_lift_link", "r_gripper_tool_frame").unwrap();
+        let yaw = DQuat::from_rotation_z(PI / 2.0);
+        let mut model = Model::new(
+            Atom::new("pr2"),
+            def,
+            Pose::new(DVec3::new(-1.0, 0.0, 0.0), yaw),
+        );
+        let base = c.base_pose(&model);
+        let seed = c.read(&model);
+        let opts = IkOptions::default();
+        let mut rng = Rng::seeded(1);
+        // The right arm is on the +x side of a robot facing +y.
+        let grasp = Pose::new(DVec3::new(-0.82, 0.5, 0.8), yaw);
+        let s = solve(&c, &base, &grasp, &seed, &opts, &mut rng).expect("reachable");
+        c.write(&mut model, &s.q);
+        let tool = model.links[c.tip_link];
+        assert!(tool.distance(&grasp) <= 0.01 && tool.angle_to(&grasp) <= 0.1);
+        assert!(
+            s.pos_err <= 1e-4 && s.rot_err <= 1e-3,
+            "{} {}",
+            s.pos_err,
+            s.rot_err
+        );
+        let far = Pose::new(DVec3::new(-0.82, 3.0, 0.8), yaw);
+        assert!(solve(&c, &base, &far, &seed, &opts, &mut rng).is_none());
+    }
+
     #[test]
     fn rotation_vector_of_known_rotations() {
         let r = rotation_vector(DQuat::from_rotation_y(0.7));
