@@ -4,8 +4,9 @@
 //!
 //! Why iterative rather than the textbook `atan2` pair: on the PR2 (and
 //! most heads) the camera sits off both axes (the wide stereo frame is
-//! 0.07 m ahead of and above the tilt axis, and to the side), so the angles
-//! that aim the axes' intersection are off by a few degrees at a metre; the
+//! 0.07 m ahead of, 0.11 m above and 0.03 m beside the tilt joint), so the
+//! angles that aim the axes' intersection are off by up to 7 degrees at a
+//! metre; the
 //! exact answer solves a small non-linear problem anyway. Each step here is
 //! a damped least-squares step on the pointing error, the rotation that
 //! turns the optical axis onto the direction to the target (its component

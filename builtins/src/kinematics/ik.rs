@@ -32,11 +32,13 @@
 //! configurations within the limits drawn from the engine's `Rng` (so a
 //! seeded run is reproducible). It stops as soon as the error is 100 times
 //! below the tolerances (1e-4 m and 1e-3 rad for the defaults), so the
-//! answer is robust, not borderline; an attempt that stalls (no damping
+//! answer is robust, not borderline. An attempt that stalls (no damping
 //! lowers the error, or the error has not halved in the last 5 steps: a
-//! local minimum, usually against a joint limit) gives up early, and one that ends within the tolerances
-//! without reaching the tight bound still counts. A target farther from
-//! the chain's first joint than its reach is refused before any iteration.
+//! local minimum, usually against a joint limit) gives up early; one that
+//! ends within the tolerances without reaching the tight bound still
+//! counts. A target farther from the chain's first joint than its reach
+//! (`Chain::reach`) is refused before any iteration. The work is bounded by
+//! `(1 + restarts) · max_iters` iterations of at most 8 damping retries.
 
 use crate::kinematics::chain::Chain;
 use crate::pose::Pose;
