@@ -124,6 +124,13 @@ const TIGHT: f64 = 0.01;
 /// cheaper than waiting (measured: 5 keeps the success rate and cuts the
 /// iterations of a failed attempt from 100 to about 10).
 const STALL_WINDOW: usize = 5;
+/// A seed joint exactly at a limit has a one-sided gradient that clamping
+/// wastes steps on (the PR2's zero configuration has the elbow and wrist at
+/// their limits, arm stretched: singular as well). Unless the seed already
+/// reaches, such joints start this fraction of their range inside
+/// (measured on 20,000 targets from the zero seed: attempts per solve 1.68
+/// → 1.45, forward kinematics 18.8 → 16.0, same success).
+const SEED_INSET: f64 = 0.2;
 
 /// Solve for `target` (world frame) starting from `seed` (then random
 /// restarts drawn from `rng` within the limits). Only solutions within
@@ -182,7 +189,7 @@ pub fn solve_with_stats(
             }
         }
         chain.normalize(&mut w.q);
-        if let Some(s) = w.run(chain, base_world, &target, opts, stats) {
+        if let Some(s) = w.run(chain, base_world, &target, opts, attempt == 0, stats) {
             return Some(s);
         }
     }
@@ -277,13 +284,35 @@ impl Work {
         }
     }
 
-    /// One attempt from `self.q`.
+    /// Move the joints that sit exactly at a limit [`SEED_INSET`] of their
+    /// range inside; were there any?
+    fn off_limits(&mut self, chain: &Chain) -> bool {
+        let mut moved = false;
+        for (k, v) in self.q.iter_mut().enumerate() {
+            let (lo, hi) = (chain.lower[k], chain.upper[k]);
+            if lo.is_finite() && hi.is_finite() && lo < hi {
+                let d = SEED_INSET * (hi - lo);
+                if *v <= lo + 1e-9 {
+                    *v = lo + d;
+                    moved = true;
+                } else if *v >= hi - 1e-9 {
+                    *v = hi - d;
+                    moved = true;
+                }
+            }
+        }
+        moved
+    }
+
+    /// One attempt from `self.q`; with `from_seed`, joints sitting exactly
+    /// at a limit are first moved inside unless the seed already reaches.
     fn run(
         &mut self,
         chain: &Chain,
         base: &Pose,
         target: &Pose,
         opts: &IkOptions,
+        from_seed: bool,
         stats: &mut IkStats,
     ) -> Option<IkSolution> {
         let n = self.q.len();
@@ -295,6 +324,12 @@ impl Work {
         stats.fk += 1;
         let (mut e, mut pe, mut re) = error(&tip, target, opts.mode);
         let mut big_e = half_sq(&e);
+        if from_seed && !ok(pe, re, TIGHT) && self.off_limits(chain) {
+            tip = chain.frames(base, &self.q, &mut self.frames);
+            stats.fk += 1;
+            (e, pe, re) = error(&tip, target, opts.mode);
+            big_e = half_sq(&e);
+        }
         let mut c = C_START;
         let mut hist_e = big_e;
         let mut it = 0usize;
@@ -543,6 +578,20 @@ mod tests {
         .unwrap();
         assert_eq!(s.q, q.to_vec());
         assert!(s.pos_err < 1e-12);
+        // Also when joints sit at their limits (the elbow and wrist at 0).
+        let q = [-0.3, 0.2, -0.5, 0.0, 0.5, 0.0, 1.0];
+        assert_eq!(c.upper[3], 0.0);
+        let target = c.tip_pose(&base, &q);
+        let s = solve(
+            &c,
+            &base,
+            &target,
+            &q,
+            &IkOptions::default(),
+            &mut Rng::seeded(1),
+        )
+        .unwrap();
+        assert_eq!(s.q, q.to_vec());
     }
 
     #[test]
