@@ -250,6 +250,9 @@ impl Chain {
             let prismatic = jd.kind == JointKind::Prismatic;
             let drive = match (jd.kind, jd.mimic) {
                 (JointKind::Fixed, _) => None,
+                // A zero axis moves nothing: fixed. (The URDF loader makes a
+                // zero axis x; this guards hand-built definitions.)
+                _ if jd.axis.length_squared() < 1e-12 => None,
                 (_, None) => joints.iter().position(|&x| x == j).map(|v| (v, 1.0, 0.0)),
                 (_, Some((src, mult, off))) => match joints.iter().position(|&x| x == src) {
                     Some(v) => Some((v, mult, off)),
@@ -258,7 +261,7 @@ impl Chain {
                         let v = joints_now.get(src).copied().unwrap_or(0.0) * mult + off;
                         let s = Segment {
                             pre: Pose::IDENTITY,
-                            axis: jd.axis,
+                            axis: jd.axis.normalize(),
                             prismatic,
                             var: 0,
                             mult: 0.0,
@@ -592,6 +595,70 @@ pub(crate) mod tests {
         // A link to itself is a chain without joints.
         let c = Chain::new(&def, "torso_lift_link", "torso_lift_link").unwrap();
         assert_eq!(c.dof(), 0);
+    }
+
+    /// A small arm written here: a continuous base joint about z, a
+    /// revolute joint whose axis is written unnormalised, a prismatic
+    /// joint, a joint written with a zero axis (the loader makes it x, as
+    /// URDF's default), a fixed tool frame.
+    const SMALL: &str = r#"<robot name="small">
+  <link name="base"/><link name="turn"/><link name="arm"/><link name="slider"/>
+  <link name="dead"/><link name="tool"/>
+  <joint name="j_turn" type="continuous"><parent link="base"/><child link="turn"/>
+    <origin xyz="0 0 0.1"/><axis xyz="0 0 1"/></joint>
+  <joint name="j_arm" type="revolute"><parent link="turn"/><child link="arm"/>
+    <origin xyz="0 0 0.2"/><axis xyz="0 3 0"/>
+    <limit lower="-1.5" upper="1.5" effort="1" velocity="1"/></joint>
+  <joint name="j_slide" type="prismatic"><parent link="arm"/><child link="slider"/>
+    <origin xyz="0.3 0 0"/><axis xyz="1 0 0"/>
+    <limit lower="0" upper="0.25" effort="1" velocity="1"/></joint>
+  <joint name="j_dead" type="revolute"><parent link="slider"/><child link="dead"/>
+    <axis xyz="0 0 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+  <joint name="j_tool" type="fixed"><parent link="dead"/><child link="tool"/>
+    <origin xyz="0.05 0 0" rpy="0 0.3 0"/></joint>
+</robot>"#;
+
+    #[test]
+    fn any_urdf_chain_matches_fk_and_solves() {
+        let dir = std::env::temp_dir().join(format!("envision_kin_{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let f = dir.join("small.urdf");
+        std::fs::write(&f, SMALL).unwrap();
+        let def = Arc::new(urdf::load(&f, &[], &mut Vec::new()).expect("loads"));
+        let c = Chain::new(&def, "base", "tool").unwrap();
+        assert_eq!(c.dof(), 4);
+        assert_eq!(c.continuous, [true, false, false, false]);
+        assert_eq!(c.segs.len(), 4);
+        assert!((c.segs[1].axis - DVec3::Y).length() < 1e-12);
+        assert!((c.segs[3].axis - DVec3::X).length() < 1e-12);
+        let (_, r) = c.reach();
+        assert!((r - (0.2 + 0.3 + 0.25 + 0.05)).abs() < 1e-12, "{r}");
+        let base = Pose::from_xyz_rpy([1.0, 2.0, 0.0], [0.0, 0.0, 0.5]);
+        let mut model = Model::new(Atom::new("small"), def.clone(), base);
+        let mut s = 5u64;
+        for _ in 0..50 {
+            let q = [
+                -3.0 + 6.0 * lcg(&mut s),
+                -1.5 + 3.0 * lcg(&mut s),
+                0.25 * lcg(&mut s),
+                -1.0 + 2.0 * lcg(&mut s),
+            ];
+            c.write(&mut model, &q);
+            let got = c.tip_pose(&c.base_pose(&model), &q);
+            assert!(close(&got, &model.links[c.tip_link]));
+        }
+        // Position IK of a point it reaches.
+        let mut rng = envision_interpreter::library::system::Rng::seeded(8);
+        let goal = c.tip_pose(&base, &[2.5, 0.7, 0.1, 0.4]);
+        let opts = crate::kinematics::ik::IkOptions {
+            mode: crate::kinematics::ik::IkMode::Position,
+            ..Default::default()
+        };
+        let sol = crate::kinematics::ik::solve(&c, &base, &goal, &[0.0; 4], &opts, &mut rng)
+            .expect("reachable");
+        assert!(c.tip_pose(&base, &sol.q).t.distance(goal.t) <= 1e-4);
+        assert!(sol.q[0] > -PI && sol.q[0] <= PI);
+        assert!((0.0..=0.25).contains(&sol.q[2]));
     }
 
     #[test]
