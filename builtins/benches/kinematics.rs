@@ -136,6 +136,30 @@ fn report(s: &Setup, mode: IkMode, restarts: usize, n: usize) {
     );
 }
 
+/// The first of seeded random poses (positions in the reach sphere,
+/// orientations uniform) that passes `pose_within_reach` and that 64
+/// restarts do not solve.
+fn hard_target(s: &Setup) -> Pose {
+    let (centre, r) = s.arm.reach();
+    let centre = s.base.apply(centre);
+    let mut g = Rng::seeded(99);
+    let opts = IkOptions {
+        restarts: 64,
+        ..IkOptions::default()
+    };
+    loop {
+        let mut u = || 2.0 * g.float() - 1.0;
+        let p = centre + DVec3::new(u(), u(), u()) * r;
+        let q = DQuat::from_xyzw(u(), u(), u(), u()).normalize();
+        let t = Pose::new(p, q);
+        if s.arm.pose_within_reach(&s.base, &t, 0.01, 0.1)
+            && solve(&s.arm, &s.base, &t, &[0.0; 7], &opts, &mut Rng::seeded(1)).is_none()
+        {
+            return t;
+        }
+    }
+}
+
 fn benches(c: &mut Criterion) {
     let s = setup();
     let n = std::env::var("IK_TARGETS")
@@ -175,15 +199,21 @@ fn benches(c: &mut Criterion) {
     c.bench_function("ik unreachable, 3 m away", |b| {
         b.iter(|| black_box(solve(&s.arm, &s.base, &far, &zero, &opts, &mut rng)))
     });
-    // Stretched straight out with the gripper turned back: within reach,
-    // no pose solution, so every restart runs.
+    // Stretched straight out with the gripper turned back: the tip within
+    // reach, the wrist not (refused by the bound, no iteration).
     let straight = s.arm.tip_pose(&s.base, &zero);
     let twisted = Pose::new(
         straight.t,
         straight.q * DQuat::from_rotation_z(std::f64::consts::PI),
     );
-    c.bench_function("ik unreachable orientation within reach", |b| {
+    c.bench_function("ik unreachable orientation, wrist out of reach", |b| {
         b.iter(|| black_box(solve(&s.arm, &s.base, &twisted, &zero, &opts, &mut rng)))
+    });
+    // A pose that passes both reach bounds but has no solution within the
+    // limits: every attempt runs (the worst case of the default budget).
+    let hard = hard_target(&s);
+    c.bench_function("ik unreachable within the reach bounds", |b| {
+        b.iter(|| black_box(solve(&s.arm, &s.base, &hard, &zero, &opts, &mut rng)))
     });
     let q = [-0.3, 0.2, -0.5, -1.0, 0.5, -0.6, 1.0];
     c.bench_function("fk tip pose (PR2 right arm)", |b| {

@@ -406,15 +406,63 @@ impl Chain {
     /// offsets after it, plus the travel of prismatic joints. `inf` when a
     /// prismatic joint is unlimited.
     pub fn reach(&self) -> (DVec3, f64) {
-        let mut r = self.tail.t.length();
+        let (centre, r) = self.reach_of(self.segs.len());
+        let last_travel = match self.segs.last() {
+            Some(s) if s.prismatic => {
+                let lo = self.lower[s.var] * s.mult + s.offset;
+                let hi = self.upper[s.var] * s.mult + s.offset;
+                lo.abs().max(hi.abs())
+            }
+            _ => 0.0,
+        };
+        (centre, r + last_travel + self.tail.t.length())
+    }
+
+    /// Can the tip reach the pose `target` within `pos_slack` and
+    /// `rot_slack` at all? [`Chain::within_reach`] of its position, and,
+    /// when the last joint is a rotation, the same for that joint's origin:
+    /// a full pose fixes it (the tip's constant offset from it, turned by
+    /// the target's orientation, whatever the joint's angle), and it must
+    /// lie within the reach of the joints before it. For the PR2 arm that
+    /// is the wrist: a gripper pose whose wrist would be beyond the
+    /// shoulder's 0.82 m is refused without iterating. Necessary only.
+    pub fn pose_within_reach(
+        &self,
+        base_world: &Pose,
+        target: &Pose,
+        pos_slack: f64,
+        rot_slack: f64,
+    ) -> bool {
+        if !self.within_reach(base_world, target.t, pos_slack) {
+            return false;
+        }
+        let Some(last) = self.segs.last() else {
+            return true;
+        };
+        if last.prismatic {
+            return true;
+        }
+        let (centre, r) = self.reach_of(self.segs.len());
+        // tip = O · Rz(v) · tail, so O's origin = tip.t - tip.R · R_tailᵀ t_tail.
+        let off = self.tail.q.conjugate() * self.tail.t;
+        let o = target.t - target.q * off;
+        let slack = pos_slack + rot_slack * off.length();
+        base_world.apply(centre).distance(o) <= r + slack
+    }
+
+    /// [`Chain::reach`] of the origin of segment `m - 1`'s joint (`m` =
+    /// number of segments: the last joint), without the tail.
+    fn reach_of(&self, m: usize) -> (DVec3, f64) {
+        let mut r = 0.0;
         let mut centre = DVec3::ZERO;
-        for (i, s) in self.segs.iter().enumerate() {
+        for (i, s) in self.segs.iter().take(m).enumerate() {
             if i == 0 && !s.prismatic {
                 centre = s.pre.t;
             } else {
                 r += s.pre.t.length();
             }
-            if s.prismatic {
+            // The last joint's own travel does not move its origin.
+            if s.prismatic && i + 1 < m {
                 let lo = self.lower[s.var] * s.mult + s.offset;
                 let hi = self.upper[s.var] * s.mult + s.offset;
                 r += lo.abs().max(hi.abs());
@@ -552,8 +600,10 @@ pub(crate) mod tests {
                     lo + (hi - lo) * lcg(&mut s)
                 })
                 .collect();
-            let tip = c.tip_pose(&base, &q).t;
+            let tip_pose = c.tip_pose(&base, &q);
+            let tip = tip_pose.t;
             assert!(c.within_reach(&base, tip, 0.0));
+            assert!(c.pose_within_reach(&base, &tip_pose, 1e-9, 0.0));
             far = far.max(base.apply(centre).distance(tip));
         }
         // Stretched out (all zero) is the farthest.
@@ -563,6 +613,13 @@ pub(crate) mod tests {
             "{r} {straight} {far}"
         );
         assert!(!c.within_reach(&base, base.t + DVec3::new(3.0, 0.0, 0.0), 0.01));
+        // Stretched straight out with the gripper turned back: the tip is
+        // within reach, the wrist (0.18 m behind the tool frame) is not.
+        let s0 = c.tip_pose(&base, &[0.0; 7]);
+        let back = Pose::new(s0.t, s0.q * DQuat::from_rotation_z(PI));
+        assert!(c.within_reach(&base, back.t, 0.0));
+        assert!(!c.pose_within_reach(&base, &back, 0.01, 0.1));
+        assert!(c.pose_within_reach(&base, &s0, 0.0, 0.0));
     }
 
     #[test]

@@ -37,7 +37,9 @@
 //! local minimum, usually against a joint limit) gives up early; one that
 //! ends within the tolerances without reaching the tight bound still
 //! counts. A target farther from the chain's first joint than its reach
-//! (`Chain::reach`) is refused before any iteration. The work is bounded by
+//! (`Chain::reach`), or in pose mode one whose last joint (the PR2's wrist)
+//! would be out of reach (`Chain::pose_within_reach`), is refused before
+//! any iteration. The work is bounded by
 //! `(1 + restarts) · max_iters` iterations of at most 8 damping retries.
 
 use crate::kinematics::chain::Chain;
@@ -168,7 +170,11 @@ pub fn solve_with_stats(
     if !target.t.is_finite() || !target.q.is_finite() {
         return None;
     }
-    if !chain.within_reach(base_world, target.t, opts.pos_tol) {
+    let possible = match opts.mode {
+        IkMode::Position => chain.within_reach(base_world, target.t, opts.pos_tol),
+        IkMode::Pose => chain.pose_within_reach(base_world, target, opts.pos_tol, opts.rot_tol),
+    };
+    if !possible {
         return None;
     }
     let target = Pose::new(target.t, target.q);
