@@ -7,7 +7,7 @@
 //! API is the one agreed in the project's kinematics brief (`Chain`,
 //! `ik::solve`, `head::point_at`), unchanged; additions: `Chain::new_at`
 //! (mimic joints outside the chain at a model's values), `normalize`,
-//! `within_limits`, `reach`, `within_reach`, `chain::wrap_angle`;
+//! `within_limits`, `reach`, `within_reach`, `pose_within_reach`, `chain::wrap_angle`;
 //! `ik::solve_with_stats` and `IkStats` (work counted for benchmarks),
 //! `ik::rotation_vector`; `head::pointing_error` and `POINT_TOL`.
 //! Everything is in `f64` (glam's `DVec3`/`DQuat` for the frames, nalgebra
