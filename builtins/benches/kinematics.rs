@@ -223,6 +223,12 @@ fn benches(c: &mut Criterion) {
     c.bench_function("head point_at the kitchen cup", |b| {
         b.iter(|| black_box(point_at(&s.head, &s.head_base, cup, &[0.0, 0.0])))
     });
+    // Straight behind the robot: outside the pan range, every start runs.
+    let behind = s.head_base.apply(DVec3::new(-2.0, 0.0, 0.0));
+    assert!(point_at(&s.head, &s.head_base, behind, &[0.0, 0.0]).is_none());
+    c.bench_function("head point_at straight behind (None)", |b| {
+        b.iter(|| black_box(point_at(&s.head, &s.head_base, behind, &[0.0, 0.0])))
+    });
 }
 
 criterion_group!(kinematics, benches);
