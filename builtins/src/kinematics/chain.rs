@@ -77,9 +77,11 @@ pub(crate) struct Segment {
 }
 
 impl Segment {
+    /// The joint's value for the chain's values `q` (a missing value, from
+    /// a `q` shorter than the chain, counts as 0: never a panic).
     #[inline]
     pub(crate) fn value(&self, q: &[f64]) -> f64 {
-        self.mult * q[self.var] + self.offset
+        self.mult * q.get(self.var).copied().unwrap_or(0.0) + self.offset
     }
 
     /// Move the frame `(t, r)` through this segment at values `q`: the
@@ -372,7 +374,8 @@ impl Chain {
     }
 
     /// Forward kinematics: the world pose of the tip (with its offset) for
-    /// the base link at `base_world` and chain values `q`.
+    /// the base link at `base_world` and chain values `q` (missing values
+    /// count as 0, extra ones are ignored).
     pub fn tip_pose(&self, base_world: &Pose, q: &[f64]) -> Pose {
         let (mut t, mut r) = (base_world.t, DMat3::from_quat(base_world.q));
         for s in &self.segs {
@@ -632,6 +635,10 @@ pub(crate) mod tests {
         let pa = a.tip_pose(&Pose::IDENTITY, &q);
         let pb = b.tip_pose(&Pose::IDENTITY, &q);
         assert!(close(&pa.compose(&off), &pb));
+        // A short q counts the missing values as 0.
+        let short = a.tip_pose(&Pose::IDENTITY, &q[..3]);
+        let padded = a.tip_pose(&Pose::IDENTITY, &[q[0], q[1], q[2], 0.0, 0.0, 0.0, 0.0]);
+        assert!(close(&short, &padded));
     }
 
     #[test]
