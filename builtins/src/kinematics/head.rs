@@ -77,8 +77,8 @@ pub fn point_at(chain: &Chain, base_world: &Pose, target: DVec3, seed: &[f64]) -
     None
 }
 
-/// Damped least-squares steps on the pointing error from `q`; the final
-/// error.
+/// Damped least-squares steps on the pointing error from `q`; the error of
+/// the final `q`.
 fn iterate(
     chain: &Chain,
     base: &Pose,
@@ -87,7 +87,6 @@ fn iterate(
     frames: &mut [(DVec3, DVec3)],
     cols: &mut [DVec3],
 ) -> f64 {
-    let mut err = f64::INFINITY;
     for _ in 0..50 {
         let tip = chain.frames(base, q, frames);
         let z = tip.q * DVec3::Z;
@@ -98,7 +97,6 @@ fn iterate(
         }
         let d = d / len;
         let angle = z.angle_between(d);
-        err = angle;
         if angle < 1e-9 {
             break;
         }
@@ -143,7 +141,7 @@ fn iterate(
             break;
         }
     }
-    err.min(pointing_error(chain, base, target, q))
+    pointing_error(chain, base, target, q)
 }
 
 #[cfg(test)]
