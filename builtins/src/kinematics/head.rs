@@ -179,6 +179,31 @@ mod tests {
         assert_eq!(hits, 5);
     }
 
+    /// Seeded targets in front of and beside the PR2 (1–3 m from its base,
+    /// within ±120° of straight ahead, 0–1.4 m above the floor): all are in
+    /// the head's range, and all are pointed at from the zero pose.
+    #[test]
+    fn points_at_every_target_in_range() {
+        let def = kb_pr2();
+        let c = Chain::new(&def, "torso_lift_link", "wide_stereo_optical_frame").unwrap();
+        // The PR2 at the origin, torso down, facing +x.
+        let model = crate::world::objects::Model::new(
+            envision_interpreter::Atom::new("pr2"),
+            def,
+            Pose::IDENTITY,
+        );
+        let base = c.base_pose(&model);
+        let mut rng = envision_interpreter::library::system::Rng::seeded(12);
+        for _ in 0..300 {
+            let r = 1.0 + 2.0 * rng.float();
+            let a = (2.0 * rng.float() - 1.0) * 2.1;
+            let t = DVec3::new(r * a.cos(), r * a.sin(), 1.4 * rng.float());
+            let q = point_at(&c, &base, t, &[0.0, 0.0]).unwrap_or_else(|| panic!("{t:?}"));
+            assert!(pointing_error(&c, &base, t, &q) <= POINT_TOL);
+            assert!(c.within_limits(&q, 0.0));
+        }
+    }
+
     #[test]
     fn behind_the_pan_range_is_none() {
         let c = head();
