@@ -13,10 +13,11 @@
 //! Mimic joints on the path: when the joint they follow is one of the
 //! chain's own joints they move with it (value = multiplier · source +
 //! offset, and the Jacobian column of the source gains their contribution);
-//! when it is not, they are folded as fixed at the value they take with
-//! their source at 0 (the offset). A chain has no model state, so "the
-//! current value of a joint outside the chain" is not something it can
-//! know; no PR2 arm or head chain has a mimic joint on its path.
+//! when it is not, they are folded as fixed: at the value they take for a
+//! given joint vector with [`Chain::new_at`] (a model's current values),
+//! at their value with the source at 0 with [`Chain::new`] (a chain holds
+//! no model state). No PR2 arm or head chain has a mimic joint on its
+//! path.
 
 use crate::pose::Pose;
 use crate::world::objects::Model;
@@ -76,9 +77,11 @@ pub(crate) struct Segment {
 }
 
 impl Segment {
+    /// The joint's value for the chain's values `q` (a missing value, from
+    /// a `q` shorter than the chain, counts as 0: never a panic).
     #[inline]
     pub(crate) fn value(&self, q: &[f64]) -> f64 {
-        self.mult * q[self.var] + self.offset
+        self.mult * q.get(self.var).copied().unwrap_or(0.0) + self.offset
     }
 
     /// Move the frame `(t, r)` through this segment at values `q`: the
@@ -174,8 +177,22 @@ pub fn wrap_angle(a: f64) -> f64 {
 }
 
 impl Chain {
-    /// The chain of `def` from link `base` to link `tip` (names).
+    /// The chain of `def` from link `base` to link `tip` (names). Mimic
+    /// joints whose master is outside the chain are fixed at their value
+    /// with the master at 0 (see [`Chain::new_at`]).
     pub fn new(def: &ModelDef, base: &str, tip: &str) -> Result<Chain, ChainError> {
+        Chain::new_at(def, base, tip, &[])
+    }
+
+    /// [`Chain::new`], with the mimic joints whose master is outside the
+    /// chain fixed at the values they take for `joints` (a model's joint
+    /// vector, e.g. `model.joints`; a master it lacks counts as 0).
+    pub fn new_at(
+        def: &ModelDef,
+        base: &str,
+        tip: &str,
+        joints_now: &[f64],
+    ) -> Result<Chain, ChainError> {
         let link = |n: &str| {
             def.link_index
                 .get(&Atom::new(n))
@@ -235,14 +252,18 @@ impl Chain {
             let prismatic = jd.kind == JointKind::Prismatic;
             let drive = match (jd.kind, jd.mimic) {
                 (JointKind::Fixed, _) => None,
+                // A zero axis moves nothing: fixed. (The URDF loader makes a
+                // zero axis x; this guards hand-built definitions.)
+                _ if jd.axis.length_squared() < 1e-12 => None,
                 (_, None) => joints.iter().position(|&x| x == j).map(|v| (v, 1.0, 0.0)),
                 (_, Some((src, mult, off))) => match joints.iter().position(|&x| x == src) {
                     Some(v) => Some((v, mult, off)),
                     None => {
-                        // Folded as fixed at its value with the source at 0.
+                        // Folded as fixed at its value for `joints_now`.
+                        let v = joints_now.get(src).copied().unwrap_or(0.0) * mult + off;
                         let s = Segment {
                             pre: Pose::IDENTITY,
-                            axis: jd.axis,
+                            axis: jd.axis.normalize(),
                             prismatic,
                             var: 0,
                             mult: 0.0,
@@ -250,7 +271,7 @@ impl Chain {
                             rpre: DMat3::IDENTITY,
                             tpre: DVec3::ZERO,
                         };
-                        cur = cur.compose(&jd.origin).compose(&s.motion(off));
+                        cur = cur.compose(&jd.origin).compose(&s.motion(v));
                         continue;
                     }
                 },
@@ -353,7 +374,8 @@ impl Chain {
     }
 
     /// Forward kinematics: the world pose of the tip (with its offset) for
-    /// the base link at `base_world` and chain values `q`.
+    /// the base link at `base_world` and chain values `q` (missing values
+    /// count as 0, extra ones are ignored).
     pub fn tip_pose(&self, base_world: &Pose, q: &[f64]) -> Pose {
         let (mut t, mut r) = (base_world.t, DMat3::from_quat(base_world.q));
         for s in &self.segs {
@@ -387,15 +409,63 @@ impl Chain {
     /// offsets after it, plus the travel of prismatic joints. `inf` when a
     /// prismatic joint is unlimited.
     pub fn reach(&self) -> (DVec3, f64) {
-        let mut r = self.tail.t.length();
+        let (centre, r) = self.reach_of(self.segs.len());
+        let last_travel = match self.segs.last() {
+            Some(s) if s.prismatic => {
+                let lo = self.lower[s.var] * s.mult + s.offset;
+                let hi = self.upper[s.var] * s.mult + s.offset;
+                lo.abs().max(hi.abs())
+            }
+            _ => 0.0,
+        };
+        (centre, r + last_travel + self.tail.t.length())
+    }
+
+    /// Can the tip reach the pose `target` within `pos_slack` and
+    /// `rot_slack` at all? [`Chain::within_reach`] of its position, and,
+    /// when the last joint is a rotation, the same for that joint's origin:
+    /// a full pose fixes it (the tip's constant offset from it, turned by
+    /// the target's orientation, whatever the joint's angle), and it must
+    /// lie within the reach of the joints before it. For the PR2 arm that
+    /// is the wrist: a gripper pose whose wrist would be beyond the
+    /// shoulder's 0.82 m is refused without iterating. Necessary only.
+    pub fn pose_within_reach(
+        &self,
+        base_world: &Pose,
+        target: &Pose,
+        pos_slack: f64,
+        rot_slack: f64,
+    ) -> bool {
+        if !self.within_reach(base_world, target.t, pos_slack) {
+            return false;
+        }
+        let Some(last) = self.segs.last() else {
+            return true;
+        };
+        if last.prismatic {
+            return true;
+        }
+        let (centre, r) = self.reach_of(self.segs.len());
+        // tip = O · Rz(v) · tail, so O's origin = tip.t - tip.R · R_tailᵀ t_tail.
+        let off = self.tail.q.conjugate() * self.tail.t;
+        let o = target.t - target.q * off;
+        let slack = pos_slack + rot_slack * off.length();
+        base_world.apply(centre).distance(o) <= r + slack
+    }
+
+    /// [`Chain::reach`] of the origin of segment `m - 1`'s joint (`m` =
+    /// number of segments: the last joint), without the tail.
+    fn reach_of(&self, m: usize) -> (DVec3, f64) {
+        let mut r = 0.0;
         let mut centre = DVec3::ZERO;
-        for (i, s) in self.segs.iter().enumerate() {
+        for (i, s) in self.segs.iter().take(m).enumerate() {
             if i == 0 && !s.prismatic {
                 centre = s.pre.t;
             } else {
                 r += s.pre.t.length();
             }
-            if s.prismatic {
+            // The last joint's own travel does not move its origin.
+            if s.prismatic && i + 1 < m {
                 let lo = self.lower[s.var] * s.mult + s.offset;
                 let hi = self.upper[s.var] * s.mult + s.offset;
                 r += lo.abs().max(hi.abs());
@@ -533,8 +603,10 @@ pub(crate) mod tests {
                     lo + (hi - lo) * lcg(&mut s)
                 })
                 .collect();
-            let tip = c.tip_pose(&base, &q).t;
+            let tip_pose = c.tip_pose(&base, &q);
+            let tip = tip_pose.t;
             assert!(c.within_reach(&base, tip, 0.0));
+            assert!(c.pose_within_reach(&base, &tip_pose, 1e-9, 0.0));
             far = far.max(base.apply(centre).distance(tip));
         }
         // Stretched out (all zero) is the farthest.
@@ -544,6 +616,13 @@ pub(crate) mod tests {
             "{r} {straight} {far}"
         );
         assert!(!c.within_reach(&base, base.t + DVec3::new(3.0, 0.0, 0.0), 0.01));
+        // Stretched straight out with the gripper turned back: the tip is
+        // within reach, the wrist (0.18 m behind the tool frame) is not.
+        let s0 = c.tip_pose(&base, &[0.0; 7]);
+        let back = Pose::new(s0.t, s0.q * DQuat::from_rotation_z(PI));
+        assert!(c.within_reach(&base, back.t, 0.0));
+        assert!(!c.pose_within_reach(&base, &back, 0.01, 0.1));
+        assert!(c.pose_within_reach(&base, &s0, 0.0, 0.0));
     }
 
     #[test]
@@ -556,6 +635,10 @@ pub(crate) mod tests {
         let pa = a.tip_pose(&Pose::IDENTITY, &q);
         let pb = b.tip_pose(&Pose::IDENTITY, &q);
         assert!(close(&pa.compose(&off), &pb));
+        // A short q counts the missing values as 0.
+        let short = a.tip_pose(&Pose::IDENTITY, &q[..3]);
+        let padded = a.tip_pose(&Pose::IDENTITY, &[q[0], q[1], q[2], 0.0, 0.0, 0.0, 0.0]);
+        assert!(close(&short, &padded));
     }
 
     #[test]
@@ -576,6 +659,70 @@ pub(crate) mod tests {
         // A link to itself is a chain without joints.
         let c = Chain::new(&def, "torso_lift_link", "torso_lift_link").unwrap();
         assert_eq!(c.dof(), 0);
+    }
+
+    /// A small arm written here: a continuous base joint about z, a
+    /// revolute joint whose axis is written unnormalised, a prismatic
+    /// joint, a joint written with a zero axis (the loader makes it x, as
+    /// URDF's default), a fixed tool frame.
+    const SMALL: &str = r#"<robot name="small">
+  <link name="base"/><link name="turn"/><link name="arm"/><link name="slider"/>
+  <link name="dead"/><link name="tool"/>
+  <joint name="j_turn" type="continuous"><parent link="base"/><child link="turn"/>
+    <origin xyz="0 0 0.1"/><axis xyz="0 0 1"/></joint>
+  <joint name="j_arm" type="revolute"><parent link="turn"/><child link="arm"/>
+    <origin xyz="0 0 0.2"/><axis xyz="0 3 0"/>
+    <limit lower="-1.5" upper="1.5" effort="1" velocity="1"/></joint>
+  <joint name="j_slide" type="prismatic"><parent link="arm"/><child link="slider"/>
+    <origin xyz="0.3 0 0"/><axis xyz="1 0 0"/>
+    <limit lower="0" upper="0.25" effort="1" velocity="1"/></joint>
+  <joint name="j_dead" type="revolute"><parent link="slider"/><child link="dead"/>
+    <axis xyz="0 0 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+  <joint name="j_tool" type="fixed"><parent link="dead"/><child link="tool"/>
+    <origin xyz="0.05 0 0" rpy="0 0.3 0"/></joint>
+</robot>"#;
+
+    #[test]
+    fn any_urdf_chain_matches_fk_and_solves() {
+        let dir = std::env::temp_dir().join(format!("envision_kin_{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let f = dir.join("small.urdf");
+        std::fs::write(&f, SMALL).unwrap();
+        let def = Arc::new(urdf::load(&f, &[], &mut Vec::new()).expect("loads"));
+        let c = Chain::new(&def, "base", "tool").unwrap();
+        assert_eq!(c.dof(), 4);
+        assert_eq!(c.continuous, [true, false, false, false]);
+        assert_eq!(c.segs.len(), 4);
+        assert!((c.segs[1].axis - DVec3::Y).length() < 1e-12);
+        assert!((c.segs[3].axis - DVec3::X).length() < 1e-12);
+        let (_, r) = c.reach();
+        assert!((r - (0.2 + 0.3 + 0.25 + 0.05)).abs() < 1e-12, "{r}");
+        let base = Pose::from_xyz_rpy([1.0, 2.0, 0.0], [0.0, 0.0, 0.5]);
+        let mut model = Model::new(Atom::new("small"), def.clone(), base);
+        let mut s = 5u64;
+        for _ in 0..50 {
+            let q = [
+                -3.0 + 6.0 * lcg(&mut s),
+                -1.5 + 3.0 * lcg(&mut s),
+                0.25 * lcg(&mut s),
+                -1.0 + 2.0 * lcg(&mut s),
+            ];
+            c.write(&mut model, &q);
+            let got = c.tip_pose(&c.base_pose(&model), &q);
+            assert!(close(&got, &model.links[c.tip_link]));
+        }
+        // Position IK of a point it reaches.
+        let mut rng = envision_interpreter::library::system::Rng::seeded(8);
+        let goal = c.tip_pose(&base, &[2.5, 0.7, 0.1, 0.4]);
+        let opts = crate::kinematics::ik::IkOptions {
+            mode: crate::kinematics::ik::IkMode::Position,
+            ..Default::default()
+        };
+        let sol = crate::kinematics::ik::solve(&c, &base, &goal, &[0.0; 4], &opts, &mut rng)
+            .expect("reachable");
+        assert!(c.tip_pose(&base, &sol.q).t.distance(goal.t) <= 1e-4);
+        assert!(sol.q[0] > -PI && sol.q[0] <= PI);
+        assert!((0.0..=0.25).contains(&sol.q[2]));
     }
 
     #[test]
@@ -615,5 +762,17 @@ pub(crate) mod tests {
         let full = def.forward_kinematics(&model.base, &model.joints);
         let got = f.tip_pose(&model.links[f.base_link], &[]);
         assert!(close(&got, &full[f.tip_link]));
+        // ... or at the master's current value, given the model's joints.
+        c.write(&mut model, &[0.3]);
+        let g = Chain::new_at(
+            &def,
+            "r_gripper_l_finger_link",
+            "r_gripper_l_finger_tip_link",
+            &model.joints,
+        )
+        .unwrap();
+        let got = g.tip_pose(&model.links[g.base_link], &[]);
+        assert!(close(&got, &model.links[g.tip_link]));
+        assert!(!close(&got, &f.tip_pose(&model.links[f.base_link], &[])));
     }
 }

@@ -4,8 +4,9 @@
 //!
 //! Why iterative rather than the textbook `atan2` pair: on the PR2 (and
 //! most heads) the camera sits off both axes (the wide stereo frame is
-//! 0.07 m ahead of and above the tilt axis, and to the side), so the angles
-//! that aim the axes' intersection are off by a few degrees at a metre; the
+//! 0.07 m ahead of, 0.11 m above and 0.03 m beside the tilt joint), so the
+//! angles that aim the axes' intersection are off by up to 7 degrees at a
+//! metre; the
 //! exact answer solves a small non-linear problem anyway. Each step here is
 //! a damped least-squares step on the pointing error, the rotation that
 //! turns the optical axis onto the direction to the target (its component
@@ -76,8 +77,8 @@ pub fn point_at(chain: &Chain, base_world: &Pose, target: DVec3, seed: &[f64]) -
     None
 }
 
-/// Damped least-squares steps on the pointing error from `q`; the final
-/// error.
+/// Damped least-squares steps on the pointing error from `q`; the error of
+/// the final `q`.
 fn iterate(
     chain: &Chain,
     base: &Pose,
@@ -86,7 +87,6 @@ fn iterate(
     frames: &mut [(DVec3, DVec3)],
     cols: &mut [DVec3],
 ) -> f64 {
-    let mut err = f64::INFINITY;
     for _ in 0..50 {
         let tip = chain.frames(base, q, frames);
         let z = tip.q * DVec3::Z;
@@ -97,7 +97,6 @@ fn iterate(
         }
         let d = d / len;
         let angle = z.angle_between(d);
-        err = angle;
         if angle < 1e-9 {
             break;
         }
@@ -142,7 +141,7 @@ fn iterate(
             break;
         }
     }
-    err.min(pointing_error(chain, base, target, q))
+    pointing_error(chain, base, target, q)
 }
 
 #[cfg(test)]
@@ -178,6 +177,31 @@ mod tests {
             hits += 1;
         }
         assert_eq!(hits, 5);
+    }
+
+    /// Seeded targets in front of and beside the PR2 (1–3 m from its base,
+    /// within ±120° of straight ahead, 0–1.4 m above the floor): all are in
+    /// the head's range, and all are pointed at from the zero pose.
+    #[test]
+    fn points_at_every_target_in_range() {
+        let def = kb_pr2();
+        let c = Chain::new(&def, "torso_lift_link", "wide_stereo_optical_frame").unwrap();
+        // The PR2 at the origin, torso down, facing +x.
+        let model = crate::world::objects::Model::new(
+            envision_interpreter::Atom::new("pr2"),
+            def,
+            Pose::IDENTITY,
+        );
+        let base = c.base_pose(&model);
+        let mut rng = envision_interpreter::library::system::Rng::seeded(12);
+        for _ in 0..300 {
+            let r = 1.0 + 2.0 * rng.float();
+            let a = (2.0 * rng.float() - 1.0) * 2.1;
+            let t = DVec3::new(r * a.cos(), r * a.sin(), 1.4 * rng.float());
+            let q = point_at(&c, &base, t, &[0.0, 0.0]).unwrap_or_else(|| panic!("{t:?}"));
+            assert!(pointing_error(&c, &base, t, &q) <= POINT_TOL);
+            assert!(c.within_limits(&q, 0.0));
+        }
     }
 
     #[test]

@@ -32,11 +32,15 @@
 //! configurations within the limits drawn from the engine's `Rng` (so a
 //! seeded run is reproducible). It stops as soon as the error is 100 times
 //! below the tolerances (1e-4 m and 1e-3 rad for the defaults), so the
-//! answer is robust, not borderline; an attempt that stalls (no damping
+//! answer is robust, not borderline. An attempt that stalls (no damping
 //! lowers the error, or the error has not halved in the last 5 steps: a
-//! local minimum, usually against a joint limit) gives up early, and one that ends within the tolerances
-//! without reaching the tight bound still counts. A target farther from
-//! the chain's first joint than its reach is refused before any iteration.
+//! local minimum, usually against a joint limit) gives up early; one that
+//! ends within the tolerances without reaching the tight bound still
+//! counts. A target farther from the chain's first joint than its reach
+//! (`Chain::reach`), or in pose mode one whose last joint (the PR2's wrist)
+//! would be out of reach (`Chain::pose_within_reach`), is refused before
+//! any iteration. The work is bounded by
+//! `(1 + restarts) · max_iters` iterations of at most 8 damping retries.
 
 use crate::kinematics::chain::Chain;
 use crate::pose::Pose;
@@ -122,6 +126,13 @@ const TIGHT: f64 = 0.01;
 /// cheaper than waiting (measured: 5 keeps the success rate and cuts the
 /// iterations of a failed attempt from 100 to about 10).
 const STALL_WINDOW: usize = 5;
+/// A seed joint exactly at a limit has a one-sided gradient that clamping
+/// wastes steps on (the PR2's zero configuration has the elbow and wrist at
+/// their limits, arm stretched: singular as well). Unless the seed already
+/// reaches, such joints start this fraction of their range inside
+/// (measured on 20,000 targets from the zero seed: attempts per solve 1.68
+/// → 1.45, forward kinematics 18.8 → 16.0, same success).
+const SEED_INSET: f64 = 0.2;
 
 /// Solve for `target` (world frame) starting from `seed` (then random
 /// restarts drawn from `rng` within the limits). Only solutions within
@@ -159,7 +170,11 @@ pub fn solve_with_stats(
     if !target.t.is_finite() || !target.q.is_finite() {
         return None;
     }
-    if !chain.within_reach(base_world, target.t, opts.pos_tol) {
+    let possible = match opts.mode {
+        IkMode::Position => chain.within_reach(base_world, target.t, opts.pos_tol),
+        IkMode::Pose => chain.pose_within_reach(base_world, target, opts.pos_tol, opts.rot_tol),
+    };
+    if !possible {
         return None;
     }
     let target = Pose::new(target.t, target.q);
@@ -180,7 +195,7 @@ pub fn solve_with_stats(
             }
         }
         chain.normalize(&mut w.q);
-        if let Some(s) = w.run(chain, base_world, &target, opts, stats) {
+        if let Some(s) = w.run(chain, base_world, &target, opts, attempt == 0, stats) {
             return Some(s);
         }
     }
@@ -275,13 +290,35 @@ impl Work {
         }
     }
 
-    /// One attempt from `self.q`.
+    /// Move the joints that sit exactly at a limit [`SEED_INSET`] of their
+    /// range inside; were there any?
+    fn off_limits(&mut self, chain: &Chain) -> bool {
+        let mut moved = false;
+        for (k, v) in self.q.iter_mut().enumerate() {
+            let (lo, hi) = (chain.lower[k], chain.upper[k]);
+            if lo.is_finite() && hi.is_finite() && lo < hi {
+                let d = SEED_INSET * (hi - lo);
+                if *v <= lo + 1e-9 {
+                    *v = lo + d;
+                    moved = true;
+                } else if *v >= hi - 1e-9 {
+                    *v = hi - d;
+                    moved = true;
+                }
+            }
+        }
+        moved
+    }
+
+    /// One attempt from `self.q`; with `from_seed`, joints sitting exactly
+    /// at a limit are first moved inside unless the seed already reaches.
     fn run(
         &mut self,
         chain: &Chain,
         base: &Pose,
         target: &Pose,
         opts: &IkOptions,
+        from_seed: bool,
         stats: &mut IkStats,
     ) -> Option<IkSolution> {
         let n = self.q.len();
@@ -293,6 +330,12 @@ impl Work {
         stats.fk += 1;
         let (mut e, mut pe, mut re) = error(&tip, target, opts.mode);
         let mut big_e = half_sq(&e);
+        if from_seed && !ok(pe, re, TIGHT) && self.off_limits(chain) {
+            tip = chain.frames(base, &self.q, &mut self.frames);
+            stats.fk += 1;
+            (e, pe, re) = error(&tip, target, opts.mode);
+            big_e = half_sq(&e);
+        }
         let mut c = C_START;
         let mut hist_e = big_e;
         let mut it = 0usize;
@@ -541,6 +584,20 @@ mod tests {
         .unwrap();
         assert_eq!(s.q, q.to_vec());
         assert!(s.pos_err < 1e-12);
+        // Also when joints sit at their limits (the elbow and wrist at 0).
+        let q = [-0.3, 0.2, -0.5, 0.0, 0.5, 0.0, 1.0];
+        assert_eq!(c.upper[3], 0.0);
+        let target = c.tip_pose(&base, &q);
+        let s = solve(
+            &c,
+            &base,
+            &target,
+            &q,
+            &IkOptions::default(),
+            &mut Rng::seeded(1),
+        )
+        .unwrap();
+        assert_eq!(s.q, q.to_vec());
     }
 
     #[test]
@@ -604,6 +661,42 @@ mod tests {
         assert!(solve(&z, &base, &Pose::IDENTITY, &[], &opts, &mut rng).is_some());
         let away = Pose::from_xyz(0.1, 0.0, 0.0);
         assert!(solve(&z, &base, &away, &[], &opts, &mut rng).is_none());
+    }
+
+    /// The kitchen's PR2 (kb/kitchen.pl: at (-1, 0, 0) facing +y, every
+    /// joint at 0): a front grasp of something on the table 0.6 m ahead of
+    /// it, in front of its right shoulder, is solved from its current
+    /// state; the same 3 m ahead is not.
+    #[test]
+    fn kitchen_pr2_reaches_a_front_grasp_on_the_table() {
+        use crate::world::objects::Model;
+        use envision_interpreter::Atom;
+        let def = kb_pr2();
+        let c = Chain::new(&def, "torso_lift_link", "r_gripper_tool_frame").unwrap();
+        let yaw = DQuat::from_rotation_z(PI / 2.0);
+        let mut model = Model::new(
+            Atom::new("pr2"),
+            def,
+            Pose::new(DVec3::new(-1.0, 0.0, 0.0), yaw),
+        );
+        let base = c.base_pose(&model);
+        let seed = c.read(&model);
+        let opts = IkOptions::default();
+        let mut rng = Rng::seeded(1);
+        // The right arm is on the +x side of a robot facing +y.
+        let grasp = Pose::new(DVec3::new(-0.82, 0.5, 0.8), yaw);
+        let s = solve(&c, &base, &grasp, &seed, &opts, &mut rng).expect("reachable");
+        c.write(&mut model, &s.q);
+        let tool = model.links[c.tip_link];
+        assert!(tool.distance(&grasp) <= 0.01 && tool.angle_to(&grasp) <= 0.1);
+        assert!(
+            s.pos_err <= 1e-4 && s.rot_err <= 1e-3,
+            "{} {}",
+            s.pos_err,
+            s.rot_err
+        );
+        let far = Pose::new(DVec3::new(-0.82, 3.0, 0.8), yaw);
+        assert!(solve(&c, &base, &far, &seed, &opts, &mut rng).is_none());
     }
 
     #[test]
