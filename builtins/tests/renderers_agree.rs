@@ -11,17 +11,20 @@
 //! right), nearest hit at depth in `[near, far]` wins, ties to the lower id.
 //!
 //! The bound, per id: `|gpu - cpu| <= border / 10 + 3` pixels, where
-//! `border` is the number of the id's pixels in the reference with a
-//! 4-neighbour of another id. Both renderers sample the same pixel
-//! centres, so only a pixel whose centre lies within a hair of an edge can
-//! differ: the triangles stand off the exact surface by under 0.002 of a
-//! radius (0.01 pixel at these sizes), vertices are f32, the rasteriser
-//! snaps to 1/256 pixel, and where two bodies touch (the cup on the
-//! counter, links in their joints) the winner at a shared edge depends on
-//! rounding. A tenth of the border is ten times what those amount to; the
-//! `+ 3` covers single pixels at the corners of tiny images of an id.
-//! Depths of pixels both give the same id agree within 1 mm for 99% of
-//! them (a grazing ray at a curved silhouette may differ more).
+//! `border` is the number of the id's pixels with a 4-neighbour of another
+//! id (the larger of the two images' figures). Both renderers sample the
+//! same pixel centres, so only a pixel whose centre lies within a hair of
+//! an edge can differ: a tessellated round shape stands off the exact one
+//! by at most its sagitta, 0.25 mm (under 0.2 pixel at 0.3 m, 0.05 at
+//! 1 m), vertices are f32, the rasteriser snaps to 1/256 pixel, and where
+//! two bodies touch (the cup on the counter, links in their joints) the
+//! winner at a shared edge depends on rounding. A border pixel's centre is
+//! within 0.1 pixel of its edge about a tenth of the time, hence the tenth;
+//! the `+ 3` covers single pixels of ids seen as a few pixels. Measured
+//! here (lavapipe and llvmpipe GL): at most 2 pixels per id, and 1 to 6
+//! of the 64,000 pixels with different ids per image. Depths of pixels
+//! both give the same id agree within 1 mm for 99% of them (a grazing ray
+//! at a curved silhouette may differ more; measured p99 0.1 mm, max 5 mm).
 //!
 //! With no GPU adapter at all (no driver installed) the test says
 //! "skipped" and passes.

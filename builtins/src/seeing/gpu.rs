@@ -37,6 +37,8 @@ use super::image::{IdImage, PixelRect, BACKGROUND};
 use super::scene::Scene;
 use super::tessellate;
 use super::IdRenderer;
+use crate::pose::Pose;
+use crate::world::shapes::{self, Bbox};
 use rapier3d::glamx::{DMat4, DVec4};
 use rapier3d::parry::shape::SharedShape;
 use rustc_hash::FxHashMap;
@@ -205,6 +207,12 @@ impl GpuRenderer {
         self.meshes.len()
     }
 
+    /// How many parts the last render drew (the others were outside the
+    /// view or its window).
+    pub fn last_draws(&self) -> usize {
+        self.draws.len()
+    }
+
     /// The mesh of `shape`, tessellated and uploaded on first sight.
     fn mesh(&mut self, shape: &SharedShape) -> usize {
         let key = tessellate::shape_key(shape);
@@ -359,6 +367,9 @@ impl GpuRenderer {
         for (k, item) in scene.items.iter().enumerate() {
             let id = k as u32 + 1;
             for part in &item.geometry.parts {
+                if outside(cam, &view, &r, &shapes::part_box(part, &item.pose)) {
+                    continue;
+                }
                 let key = self.mesh(&part.shape);
                 if self.meshes[&key].buffers.is_none() {
                     continue;
@@ -504,6 +515,45 @@ impl GpuRenderer {
         res?;
         Ok(img)
     }
+}
+
+/// Can nothing in `b` (a part's world box) be drawn inside `rect`? True
+/// when the box lies wholly nearer than `near`, beyond `far`, or (all in
+/// front of the camera) projects wholly to one side of the rectangle. The
+/// box is loosened by 2 mm and 0.1% first: the tessellated shape stands
+/// out of the exact one by under that. Triangles cost even when they fall
+/// outside the image (a software rasteriser sets each one up), so the
+/// renderer skips such parts.
+fn outside(cam: &Camera, view: &Pose, rect: &PixelRect, b: &Bbox) -> bool {
+    if b.is_empty() {
+        return true;
+    }
+    let b = b.loosened(2e-3 + 1e-3 * (b.max - b.min).max_element());
+    let f = cam.focal();
+    let (cx, cy) = (cam.width as f64 / 2.0, cam.height as f64 / 2.0);
+    let (mut near, mut far) = (true, true);
+    let (mut left, mut right, mut above, mut below) = (true, true, true, true);
+    let mut projectable = true;
+    for i in 0..8 {
+        let p = rapier3d::glamx::DVec3::new(
+            if i & 1 == 0 { b.min.x } else { b.max.x },
+            if i & 2 == 0 { b.min.y } else { b.max.y },
+            if i & 4 == 0 { b.min.z } else { b.max.z },
+        );
+        let c = view.apply(p);
+        near &= c.z < cam.near;
+        far &= c.z > cam.far;
+        if c.z < cam.near * 0.5 {
+            projectable = false;
+            continue;
+        }
+        let (u, v) = (f * c.x / c.z + cx, f * c.y / c.z + cy);
+        left &= u < rect.x0 as f64;
+        right &= u > rect.x1 as f64;
+        above &= v < rect.y0 as f64;
+        below &= v > rect.y1 as f64;
+    }
+    near || far || (projectable && (left || right || above || below))
 }
 
 /// The bytes of a row of `width` pixels, padded to wgpu's 256-byte copy
@@ -813,6 +863,35 @@ mod tests {
         big.height = 400;
         let b2 = r.try_render_ids(&s, &big, None).expect("render");
         assert!(b2.count(1) > 3 * one.count(1));
+    }
+
+    #[test]
+    fn parts_outside_the_view_are_not_drawn() {
+        let Some(mut r) = renderer() else { return };
+        let c = cam();
+        let s = Scene {
+            items: vec![
+                // Behind the camera, beyond far, left of the image.
+                item(0, ShapeSpec::Sphere(0.3), Pose::from_xyz(-2.0, 0.0, 0.0)),
+                item(1, ShapeSpec::Sphere(0.3), Pose::from_xyz(11.0, 0.0, 0.0)),
+                item(2, ShapeSpec::Sphere(0.3), Pose::from_xyz(1.0, 3.0, 0.0)),
+                // Across the right edge (x right is world -y here).
+                item(3, ShapeSpec::Sphere(0.3), Pose::from_xyz(2.0, -1.5, 0.0)),
+            ],
+        };
+        let img = r.try_render_ids(&s, &c, None).expect("render");
+        assert_eq!(r.last_draws(), 1);
+        assert!(img.count(4) > 100);
+        assert!((0..200).any(|v| img.id(319, v) == 4));
+        // A window away from the ball draws nothing.
+        let win = PixelRect {
+            x0: 0,
+            y0: 0,
+            x1: 100,
+            y1: 100,
+        };
+        r.try_render_ids(&s, &c, Some(win)).expect("render");
+        assert_eq!(r.last_draws(), 0);
     }
 
     #[test]

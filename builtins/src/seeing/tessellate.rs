@@ -3,12 +3,18 @@
 //!
 //! The GPU renderer draws these; the CPU ray caster intersects the exact
 //! shapes. For their pixel counts to agree, curved shapes are cut finely
-//! ([`ROUND_SUBDIV`] segments around a cylinder or a ball, half as many
-//! from pole to pole) and their vertices pushed out so that each polygon
-//! has the area of its circle: an inscribed polygon would lose
+//! enough that a polygon stands off its circle by at most [`TOLERANCE`]
+//! ([`round_subdiv`]: 16 to 64 segments around a cylinder or a ball, half
+//! as many from pole to pole), and their vertices are pushed out so that
+//! each polygon has the area of its circle: an inscribed polygon would lose
 //! `r (1 - cos(pi / n))` at its flats and nothing at its corners, this one
-//! is as much outside at the corners as inside at the flats. At 64
-//! segments a 20-pixel radius is off by under 0.01 pixel either way.
+//! is as much outside at the corners as inside at the flats. A 4 cm cup
+//! gets 32 segments, its sagitta 0.19 mm (0.04 pixel at 1 m in CRAM's
+//! 320x200 camera, 0.14 at 0.3 m). Finer is slower: Mesa's software
+//! rasteriser pays about 0.35 us per triangle on 2 cores, and a 64x32 ball
+//! is 4,000 of them (a 32x16 one, 1,000). At twice this tolerance (24
+//! segments for the cup) the counts of a can seen from 0.3 m differed by
+//! 16 pixels instead of 3.
 //!
 //! Meshes are made once per shape: the renderer keys them on the address
 //! of the `SharedShape`'s `Arc` (see [`shape_key`]).
@@ -18,8 +24,21 @@
 use rapier3d::glamx::Vec3;
 use rapier3d::parry::shape::{Shape, SharedShape, TypedShape};
 
-/// Segments around a round shape (cylinder, ball, cone, capsule).
-pub const ROUND_SUBDIV: u32 = 64;
+/// How far a round shape's polygon may stand off the circle (before the
+/// area correction halves it), metres.
+pub const TOLERANCE: f64 = 2.5e-4;
+
+/// Segments around a round shape of radius `r` (cylinder, ball, cone,
+/// capsule): the fewest multiple of 8 in 16..=64 with a sagitta
+/// `r (1 - cos(pi / n))` within [`TOLERANCE`].
+pub fn round_subdiv(r: f32) -> u32 {
+    let r = r as f64;
+    let mut n = 16;
+    while n < 64 && r * (1.0 - (std::f64::consts::PI / n as f64).cos()) > TOLERANCE {
+        n += 8;
+    }
+    n
+}
 
 /// An indexed triangle mesh in a shape's frame.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -77,7 +96,6 @@ pub fn shape_mesh(shape: &dyn Shape) -> Option<Mesh> {
     // recursion.
     let mut stack: Vec<(&dyn Shape, rapier3d::parry::math::Pose)> =
         vec![(shape, rapier3d::parry::math::Pose::IDENTITY)];
-    let round = area_factor(ROUND_SUBDIV);
     while let Some((s, pose)) = stack.pop() {
         let at = |v: Vec3| pose.transform_point(v);
         match s.as_typed_shape() {
@@ -86,20 +104,27 @@ pub fn shape_mesh(shape: &dyn Shape) -> Option<Mesh> {
                 out.append(&v, &i, at);
             }
             TypedShape::Ball(b) => {
-                let (v, i) = b.to_trimesh(ROUND_SUBDIV, ROUND_SUBDIV / 2);
-                out.append(&v, &i, |p| at(p * round));
+                let n = round_subdiv(b.radius);
+                let k = area_factor(n);
+                let (v, i) = b.to_trimesh(n, n / 2);
+                out.append(&v, &i, |p| at(p * k));
             }
             TypedShape::Cylinder(c) => {
                 // parry's cylinder axis is y: widen x and z only.
-                let (v, i) = c.to_trimesh(ROUND_SUBDIV);
-                out.append(&v, &i, |p| at(Vec3::new(p.x * round, p.y, p.z * round)));
+                let n = round_subdiv(c.radius);
+                let k = area_factor(n);
+                let (v, i) = c.to_trimesh(n);
+                out.append(&v, &i, |p| at(Vec3::new(p.x * k, p.y, p.z * k)));
             }
             TypedShape::Cone(c) => {
-                let (v, i) = c.to_trimesh(ROUND_SUBDIV);
-                out.append(&v, &i, |p| at(Vec3::new(p.x * round, p.y, p.z * round)));
+                let n = round_subdiv(c.radius);
+                let k = area_factor(n);
+                let (v, i) = c.to_trimesh(n);
+                out.append(&v, &i, |p| at(Vec3::new(p.x * k, p.y, p.z * k)));
             }
             TypedShape::Capsule(c) => {
-                let (v, i) = c.to_trimesh(ROUND_SUBDIV, ROUND_SUBDIV / 4);
+                let n = round_subdiv(c.radius);
+                let (v, i) = c.to_trimesh(n, n / 4);
                 out.append(&v, &i, at);
             }
             TypedShape::Triangle(t) => {
@@ -171,11 +196,15 @@ mod tests {
             "{} vs {exact}",
             volume(&m)
         );
+        let n = round_subdiv(r);
+        assert_eq!(n, 64);
         for v in &m.vertices {
             assert!((v[1].abs() - h / 2.0).abs() < 1e-6);
             let rad = (v[0] * v[0] + v[2] * v[2]).sqrt();
-            assert!(rad > r && rad < r * 1.001, "{rad}");
+            assert!((rad - r * area_factor(n)).abs() < 1e-6, "{rad}");
         }
+        // 2n side triangles and n - 2 per cap.
+        assert_eq!(m.triangles() as u32, 2 * n + 2 * (n - 2));
     }
 
     #[test]
@@ -183,9 +212,22 @@ mod tests {
         let m = shape_mesh(&*SharedShape::ball(0.3).0).unwrap();
         let exact = 4.0 / 3.0 * std::f64::consts::PI * 0.027;
         assert!((volume(&m) - exact).abs() < 5e-3 * exact, "{}", volume(&m));
+        let k = area_factor(round_subdiv(0.3));
         for v in &m.vertices {
             let rad = Vec3::from(*v).length();
-            assert!(rad > 0.3 && rad < 0.3 * 1.001, "{rad}");
+            assert!((rad - 0.3 * k).abs() < 1e-6, "{rad}");
+        }
+    }
+
+    #[test]
+    fn small_round_shapes_get_fewer_segments_within_the_tolerance() {
+        assert_eq!(round_subdiv(0.01), 16);
+        assert_eq!(round_subdiv(0.04), 32);
+        assert_eq!(round_subdiv(10.0), 64);
+        for r in [0.01f32, 0.04, 0.1, 0.3, 0.5] {
+            let n = round_subdiv(r) as f64;
+            let sag = r as f64 * (1.0 - (std::f64::consts::PI / n).cos());
+            assert!(n == 64.0 || sag <= TOLERANCE, "{r}: {n} {sag}");
         }
     }
 

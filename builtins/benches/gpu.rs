@@ -1,0 +1,198 @@
+//! Criterion benchmarks of the GPU id renderer (issue 4): a 320x200 id
+//! render of 50 objects on a table, of the KB's kitchen with its PR2, of
+//! the real IAI kitchen + PR2 + 20 objects (needs `../shared/data` or
+//! `ENVISION_DATA`), and of one object alone in a window (the solo render
+//! of `visible`). Device, pipeline and meshes stay alive across
+//! iterations, as they do in an engine. With no GPU adapter every
+//! benchmark says "skipped".
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use envision_builtins::embed::{engine, holds};
+use envision_builtins::seeing::camera::{looking_at, Camera};
+use envision_builtins::seeing::gpu::GpuRenderer;
+use envision_builtins::seeing::image::PixelRect;
+use envision_builtins::seeing::scene::Scene;
+use envision_builtins::seeing::tessellate;
+use envision_builtins::seeing::IdRenderer;
+use envision_builtins::world::snapshots::WorldState;
+use envision_interpreter::Machine;
+use rapier3d::glamx::DVec3;
+use std::hint::black_box;
+use std::path::PathBuf;
+
+fn data() -> Option<PathBuf> {
+    if let Ok(d) = std::env::var("ENVISION_DATA") {
+        let p = PathBuf::from(d);
+        if p.is_dir() {
+            return Some(p);
+        }
+    }
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/data");
+    p.is_dir().then_some(p)
+}
+
+fn run(m: &mut Machine, g: &str) {
+    assert!(holds(m, g).unwrap_or(false), "{g}");
+}
+
+fn scene(m: &mut Machine) -> Scene {
+    Scene::of_world(m.ext::<WorldState>().current_world())
+}
+
+fn camera(eye: [f64; 3], target: [f64; 3]) -> Camera {
+    Camera {
+        pose: looking_at(DVec3::from(eye), DVec3::from(target)),
+        width: 320,
+        height: 200,
+        vfov: 50f64.to_radians(),
+        near: 0.1,
+        far: 10.0,
+    }
+}
+
+/// A table and 49 objects on it (boxes, cylinders, balls) in a 7x7 grid:
+/// 50 objects.
+fn table_scene() -> Machine {
+    let mut m = engine().expect("engine");
+    run(
+        &mut m,
+        "spawn(table, table, box(1.6, 1.2, 0.05), pose([0,0,0.725],[0,0,0,1]), [static(true)])",
+    );
+    for k in 0..49 {
+        let (x, y) = (-0.6 + 0.2 * (k % 7) as f64, -0.5 + 0.16 * (k / 7) as f64);
+        let g = match k % 3 {
+            0 => format!("spawn(o{k}, box, box(0.06, 0.06, 0.1), pose([{x},{y},0.8],[0,0,0,1]))"),
+            1 => format!("spawn(o{k}, cup, cylinder(0.04, 0.1), pose([{x},{y},0.8],[0,0,0,1]))"),
+            _ => format!("spawn(o{k}, ball, sphere(0.04), pose([{x},{y},0.79],[0,0,0,1]))"),
+        };
+        run(&mut m, &g);
+    }
+    m
+}
+
+/// The KB's kitchen (kb/kitchen.pl): kitchen and PR2 of primitives.
+fn kb_kitchen() -> Machine {
+    let mut m = engine().expect("engine");
+    let kb = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../kb/kitchen.pl");
+    run(&mut m, &format!("consult('{}')", kb.display()));
+    m
+}
+
+/// The IAI kitchen, the PR2 and 20 objects on the kitchen island (as in
+/// benches/world.rs).
+fn real_kitchen(d: &std::path::Path) -> Machine {
+    std::env::set_var("ENVISION_PACKAGE_PATH", d.join("packages"));
+    let mut m = engine().expect("engine");
+    run(
+        &mut m,
+        &format!(
+            "load_urdf('{}', kitchen, pose([0,0,0],[0,0,0,1]))",
+            d.join("worlds/kitchen.urdf").display()
+        ),
+    );
+    run(
+        &mut m,
+        &format!(
+            "load_urdf('{}', pr2, pose([0.5,1.5,0],[0,0,1,0]))",
+            d.join("robots/pr2.urdf").display()
+        ),
+    );
+    let mug = d.join("objects/cram/mug.stl");
+    for k in 0..20 {
+        let (x, y) = (-1.35 + 0.15 * (k % 4) as f64, 0.7 + 0.2 * (k / 4) as f64);
+        let g = if k % 2 == 0 {
+            format!(
+                "spawn(o{k}, mug, mesh('{}'), pose([{x},{y},0.9202],[0,0,0,1]))",
+                mug.display()
+            )
+        } else {
+            format!("spawn(o{k}, box, box(0.06, 0.06, 0.1), pose([{x},{y},0.9115],[0,0,0,1]))")
+        };
+        run(&mut m, &g);
+    }
+    m
+}
+
+/// Bodies, parts and triangles of a scene, for the record.
+fn describe(name: &str, s: &Scene, r: &mut GpuRenderer, cam: &Camera) {
+    let parts: usize = s.items.iter().map(|i| i.geometry.parts.len()).sum();
+    let tris: usize = s
+        .items
+        .iter()
+        .flat_map(|i| &i.geometry.parts)
+        .filter_map(|p| tessellate::shape_mesh(&*p.shape.0))
+        .map(|m| m.triangles())
+        .sum();
+    let img = r.render_ids(s, cam, None);
+    eprintln!(
+        "{name}: {} bodies, {parts} parts, {tris} triangles, {} ids in view",
+        s.items.len(),
+        img.counts().len()
+    );
+}
+
+fn benches(c: &mut Criterion) {
+    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
+        std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir());
+    }
+    let t = std::time::Instant::now();
+    let mut r = match GpuRenderer::new() {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("skipped: {e}");
+            return;
+        }
+    };
+    eprintln!("adapter: {}, opened in {:?}", r.adapter(), t.elapsed());
+
+    // The floor: clearing, copying back and mapping 320x200 pixels.
+    let cam = camera([-1.2, 0.0, 1.5], [0.0, 0.0, 0.75]);
+    let empty = Scene::default();
+    c.bench_function("gpu render_ids 320x200, empty scene", |b| {
+        b.iter(|| black_box(r.render_ids(&empty, &cam, None)))
+    });
+
+    let mut m = table_scene();
+    let s = scene(&mut m);
+    describe("table", &s, &mut r, &cam);
+    c.bench_function("gpu render_ids 320x200, 50 objects on a table", |b| {
+        b.iter(|| black_box(r.render_ids(&s, &cam, None)))
+    });
+    // The solo render of `visible`: one object alone, only its window.
+    let solo = Scene {
+        items: vec![s.items[5].clone()],
+    };
+    let win = PixelRect {
+        x0: 140,
+        y0: 80,
+        x1: 180,
+        y1: 120,
+    };
+    c.bench_function("gpu render_ids 320x200, one object, 40x40 window", |b| {
+        b.iter(|| black_box(r.render_ids(&solo, &cam, Some(win))))
+    });
+
+    let mut k = kb_kitchen();
+    let s = scene(&mut k);
+    let cam = camera([-1.0, 0.1, 1.35], [-1.1, 1.62, 0.93]);
+    describe("kb kitchen", &s, &mut r, &cam);
+    c.bench_function("gpu render_ids 320x200, kb kitchen + PR2", |b| {
+        b.iter(|| black_box(r.render_ids(&s, &cam, None)))
+    });
+
+    let Some(d) = data() else {
+        eprintln!("skipped: ../shared/data absent (real kitchen + PR2)");
+        return;
+    };
+    let mut k = real_kitchen(&d);
+    let s = scene(&mut k);
+    let cam = camera([0.2, 1.5, 1.4], [-1.0, 1.2, 0.9]);
+    describe("real kitchen", &s, &mut r, &cam);
+    c.bench_function(
+        "gpu render_ids 320x200, IAI kitchen + PR2 + 20 objects",
+        |b| b.iter(|| black_box(r.render_ids(&s, &cam, None))),
+    );
+}
+
+criterion_group!(gpu, benches);
+criterion_main!(gpu);
