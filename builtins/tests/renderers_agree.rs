@@ -5,7 +5,8 @@
 //! tilted box and can, an STL tetrahedron and a torus trimesh added. Four
 //! cameras look at it: the PR2's view of the counter, one with the cup cut
 //! by the image's edge, one whose near plane cuts a box open, and an
-//! overview. Each GPU render is compared with a brute-force reference: a
+//! overview. Each GPU render is compared with the CPU ray caster
+//! (`CpuRenderer`) and with a brute-force reference: a
 //! ray through every pixel centre cast by parry at every part of every body
 //! (one thread, no acceleration beyond a box test; small and obviously
 //! right), nearest hit at depth in `[near, far]` wins, ties to the lower id.
@@ -34,6 +35,7 @@ use envision_builtins::pose::Pose;
 use envision_builtins::seeing::camera::{looking_at, Camera};
 use envision_builtins::seeing::gpu::GpuRenderer;
 use envision_builtins::seeing::image::{IdImage, PixelRect, BACKGROUND};
+use envision_builtins::seeing::raycast::CpuRenderer;
 use envision_builtins::seeing::scene::{RenderItem, Scene};
 use envision_builtins::seeing::IdRenderer;
 use envision_builtins::world::shapes::{Geometry, Part};
@@ -307,7 +309,7 @@ fn border(img: &IdImage, id: u32) -> usize {
     n
 }
 
-/// Compare a render with the reference; the number of ids seen.
+/// Compare a GPU render with a CPU one; the number of ids seen.
 fn agree(name: &str, got: &IdImage, want: &IdImage) -> usize {
     let (gc, wc) = (got.counts(), want.counts());
     let mut ids: Vec<u32> = gc.keys().chain(wc.keys()).copied().collect();
@@ -398,6 +400,8 @@ fn gpu_and_cpu_count_the_same_pixels_in_the_kitchen() {
         let want = Reference.render_ids(&s, cam, None);
         let got = g.try_render_ids(&s, cam, None).expect("GPU render");
         let seen = agree(name, &got, &want);
+        let cpu = CpuRenderer.render_ids(&s, cam, None);
+        agree(&format!("{name}, CpuRenderer"), &got, &cpu);
         assert!(seen >= 2, "{name}: only {seen} ids in view");
         match *name {
             "PR2 view" => {
@@ -436,7 +440,76 @@ fn gpu_and_cpu_count_the_same_pixels_in_the_kitchen() {
     let want = Reference.render_ids(&s, cam, Some(win));
     let got = g.try_render_ids(&s, cam, Some(win)).expect("GPU render");
     agree("PR2 view, window", &got, &want);
+    let cpu = CpuRenderer.render_ids(&s, cam, Some(win));
+    agree("PR2 view, window, CpuRenderer", &got, &cpu);
     assert!(got.ids.iter().enumerate().all(
         |(i, &id)| id == BACKGROUND || win.contains(i as u32 % cam.width, i as u32 / cam.width)
     ));
+}
+
+fn data() -> Option<PathBuf> {
+    if let Ok(d) = std::env::var("ENVISION_DATA") {
+        let p = PathBuf::from(d);
+        if p.is_dir() {
+            return Some(p);
+        }
+    }
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/data");
+    p.is_dir().then_some(p)
+}
+
+/// The real models: the IAI kitchen and the PR2 with their meshes, CRAM's
+/// mug and boxes on the island, seen from the PR2's height and from above.
+#[test]
+fn gpu_and_cpu_agree_on_the_real_kitchen_and_pr2() {
+    let Some(d) = data() else {
+        use std::io::Write;
+        let _ = writeln!(std::io::stderr(), "skipped: ../shared/data absent");
+        return;
+    };
+    let Some(mut g) = gpu() else { return };
+    std::env::set_var("ENVISION_PACKAGE_PATH", d.join("packages"));
+    let mut m = engine().expect("engine");
+    for goal in [
+        format!(
+            "load_urdf('{}', kitchen, pose([0,0,0],[0,0,0,1]))",
+            d.join("worlds/kitchen.urdf").display()
+        ),
+        format!(
+            "load_urdf('{}', pr2, pose([0.5,1.5,0],[0,0,1,0]))",
+            d.join("robots/pr2.urdf").display()
+        ),
+    ] {
+        assert!(holds(&mut m, &goal).expect("load"), "{goal}");
+    }
+    let mug = d.join("objects/cram/mug.stl");
+    for k in 0..8 {
+        let (x, y) = (-1.35 + 0.15 * (k % 4) as f64, 0.9 + 0.25 * (k / 4) as f64);
+        let goal = if k % 2 == 0 {
+            format!(
+                "spawn(o{k}, mug, mesh('{}'), pose([{x},{y},0.9202],[0,0,0,1]))",
+                mug.display()
+            )
+        } else {
+            format!("spawn(o{k}, box, box(0.06, 0.06, 0.1), pose([{x},{y},0.9115],[0,0,0,1]))")
+        };
+        assert!(holds(&mut m, &goal).expect("spawn"), "{goal}");
+    }
+    let s = Scene::of_world(m.ext::<WorldState>().current_world());
+    for (name, cam) in [
+        (
+            "real kitchen, PR2 height",
+            camera([0.2, 1.5, 1.4], [-1.0, 1.2, 0.9]),
+        ),
+        (
+            "real kitchen, from above",
+            camera([-0.5, 0.2, 2.5], [-1.0, 1.2, 0.9]),
+        ),
+        ("real PR2, close", camera([-0.6, 1.5, 1.2], [0.5, 1.5, 0.9])),
+    ] {
+        let got = g.try_render_ids(&s, &cam, None).expect("GPU render");
+        let want = CpuRenderer.render_ids(&s, &cam, None);
+        let seen = agree(name, &got, &want);
+        assert!(seen >= 5, "{name}: only {seen} ids in view");
+    }
 }
