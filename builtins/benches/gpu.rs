@@ -4,13 +4,15 @@
 //! `ENVISION_DATA`), and of one object alone in a window (the solo render
 //! of `visible`). Device, pipeline and meshes stay alive across
 //! iterations, as they do in an engine. With no GPU adapter every
-//! benchmark says "skipped".
+//! benchmark says "skipped". Each scene is also rendered by the CPU ray
+//! caster, for comparison on the same machine.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use envision_builtins::embed::{engine, holds};
 use envision_builtins::seeing::camera::{looking_at, Camera};
 use envision_builtins::seeing::gpu::GpuRenderer;
 use envision_builtins::seeing::image::PixelRect;
+use envision_builtins::seeing::raycast::CpuRenderer;
 use envision_builtins::seeing::scene::Scene;
 use envision_builtins::seeing::tessellate;
 use envision_builtins::seeing::IdRenderer;
@@ -143,7 +145,12 @@ fn benches(c: &mut Criterion) {
             return;
         }
     };
-    eprintln!("adapter: {}, opened in {:?}", r.adapter(), t.elapsed());
+    eprintln!(
+        "adapter: {} (software: {}), opened in {:?}",
+        r.adapter(),
+        r.is_software(),
+        t.elapsed()
+    );
 
     // The floor: clearing, copying back and mapping 320x200 pixels.
     let cam = camera([-1.2, 0.0, 1.5], [0.0, 0.0, 0.75]);
@@ -158,6 +165,9 @@ fn benches(c: &mut Criterion) {
     c.bench_function("gpu render_ids 320x200, 50 objects on a table", |b| {
         b.iter(|| black_box(r.render_ids(&s, &cam, None)))
     });
+    c.bench_function("cpu render_ids 320x200, 50 objects on a table", |b| {
+        b.iter(|| black_box(CpuRenderer.render_ids(&s, &cam, None)))
+    });
     // The solo render of `visible`: one object alone, only its window.
     let solo = Scene {
         items: vec![s.items[5].clone()],
@@ -171,6 +181,9 @@ fn benches(c: &mut Criterion) {
     c.bench_function("gpu render_ids 320x200, one object, 40x40 window", |b| {
         b.iter(|| black_box(r.render_ids(&solo, &cam, Some(win))))
     });
+    c.bench_function("cpu render_ids 320x200, one object, 40x40 window", |b| {
+        b.iter(|| black_box(CpuRenderer.render_ids(&solo, &cam, Some(win))))
+    });
 
     let mut k = kb_kitchen();
     let s = scene(&mut k);
@@ -178,6 +191,9 @@ fn benches(c: &mut Criterion) {
     describe("kb kitchen", &s, &mut r, &cam);
     c.bench_function("gpu render_ids 320x200, kb kitchen + PR2", |b| {
         b.iter(|| black_box(r.render_ids(&s, &cam, None)))
+    });
+    c.bench_function("cpu render_ids 320x200, kb kitchen + PR2", |b| {
+        b.iter(|| black_box(CpuRenderer.render_ids(&s, &cam, None)))
     });
 
     let Some(d) = data() else {
@@ -191,6 +207,10 @@ fn benches(c: &mut Criterion) {
     c.bench_function(
         "gpu render_ids 320x200, IAI kitchen + PR2 + 20 objects",
         |b| b.iter(|| black_box(r.render_ids(&s, &cam, None))),
+    );
+    c.bench_function(
+        "cpu render_ids 320x200, IAI kitchen + PR2 + 20 objects",
+        |b| b.iter(|| black_box(CpuRenderer.render_ids(&s, &cam, None))),
     );
 }
 

@@ -107,6 +107,7 @@ pub struct GpuRenderer {
     queue: wgpu::Queue,
     pipeline: wgpu::RenderPipeline,
     adapter: String,
+    software: bool,
     max_dim: u32,
     meshes: FxHashMap<usize, GpuMesh>,
     sweep_at: usize,
@@ -184,6 +185,7 @@ impl GpuRenderer {
             queue,
             pipeline,
             adapter: format!("{} ({:?})", info.name, info.backend),
+            software: info.device_type == wgpu::DeviceType::Cpu,
             max_dim: limits.max_texture_dimension_2d,
             meshes: FxHashMap::default(),
             sweep_at: 256,
@@ -200,6 +202,12 @@ impl GpuRenderer {
     /// `llvmpipe (LLVM 15.0.6, 256 bits) (Vulkan)`.
     pub fn adapter(&self) -> &str {
         &self.adapter
+    }
+
+    /// Is the adapter a software rasteriser (Mesa's lavapipe or llvmpipe)?
+    /// On a few CPU cores it is slower than the ray caster (BENCHMARKS.md).
+    pub fn is_software(&self) -> bool {
+        self.software
     }
 
     /// How many shapes have triangles on the device.
