@@ -115,20 +115,38 @@ fn real_kitchen(d: &std::path::Path) -> Machine {
     m
 }
 
-/// Bodies, parts and triangles of a scene, for the record.
+/// Bodies, parts and triangles of a scene, and how many of them a render
+/// from `cam` draws, for the record.
 fn describe(name: &str, s: &Scene, r: &mut GpuRenderer, cam: &Camera) {
+    let tris = |p: &envision_builtins::world::shapes::Part| {
+        tessellate::shape_mesh(&*p.shape.0).map_or(0, |m| m.triangles())
+    };
     let parts: usize = s.items.iter().map(|i| i.geometry.parts.len()).sum();
-    let tris: usize = s
+    let all: usize = s
         .items
         .iter()
         .flat_map(|i| &i.geometry.parts)
-        .filter_map(|p| tessellate::shape_mesh(&*p.shape.0))
-        .map(|m| m.triangles())
+        .map(tris)
         .sum();
     let img = r.render_ids(s, cam, None);
+    // The parts a render draws are those not outside the view: find them
+    // by rendering each body alone.
+    let mut drawn = (0, 0);
+    for item in &s.items {
+        let one = Scene {
+            items: vec![item.clone()],
+        };
+        r.render_ids(&one, cam, None);
+        if r.last_draws() > 0 {
+            drawn.0 += r.last_draws();
+            drawn.1 += item.geometry.parts.iter().map(tris).sum::<usize>();
+        }
+    }
     eprintln!(
-        "{name}: {} bodies, {parts} parts, {tris} triangles, {} ids in view",
+        "{name}: {} bodies, {parts} parts, {all} triangles; drawn: {} parts, {} triangles; {} ids in view",
         s.items.len(),
+        drawn.0,
+        drawn.1,
         img.counts().len()
     );
 }

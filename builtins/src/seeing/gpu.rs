@@ -903,6 +903,59 @@ mod tests {
     }
 
     #[test]
+    fn hundreds_of_bodies_each_show_under_their_own_id() {
+        let Some(mut r) = renderer() else { return };
+        // A 20x15 grid of 4 cm cubes 2 m ahead, 5 cm apart: 300 bodies,
+        // more than the instance buffer first holds.
+        let s = Scene {
+            items: (0..300)
+                .map(|k| {
+                    let (i, j) = ((k % 20) as f64, (k / 20) as f64);
+                    let p = Pose::from_xyz(2.0, 0.475 - 0.05 * i, 0.35 - 0.05 * j);
+                    item(k, ShapeSpec::Box(0.04, 0.04, 0.04), p)
+                })
+                .collect(),
+        };
+        let img = r.try_render_ids(&s, &cam(), None).expect("render");
+        assert_eq!(r.last_draws(), 300);
+        let counts = img.counts();
+        assert_eq!(counts.len(), 300);
+        // Equal cubes at nearly equal depths, fronts 4.3 pixels wide: 4x4
+        // to 5x5 pixels each, and a row or column more of side face for
+        // the cubes off the axis.
+        let (lo, hi) = (
+            counts.values().min().unwrap(),
+            counts.values().max().unwrap(),
+        );
+        assert!(*lo >= 16 && *hi <= 36, "{lo}..{hi}");
+        // Cube k is the k-th from the top left, row by row (x right is
+        // world -y, y down is world -z).
+        let (u, v) = (0..320 * 200)
+            .find(|&i| img.ids[i] == 1)
+            .map(|i| (i % 320, i / 320))
+            .unwrap();
+        assert!(u < 160 && v < 100, "({u}, {v})");
+    }
+
+    #[test]
+    fn render_ids_without_try_gives_an_empty_image_on_failure() {
+        let Some(mut r) = renderer() else { return };
+        let mut c = cam();
+        c.width = r.max_dim + 1;
+        c.height = 2;
+        let s = Scene {
+            items: vec![item(
+                0,
+                ShapeSpec::Sphere(0.3),
+                Pose::from_xyz(2.0, 0.0, 0.0),
+            )],
+        };
+        let img = r.render_ids(&s, &c, None);
+        assert_eq!((img.width, img.height), (c.width, 2));
+        assert_eq!(img.count(1), 0);
+    }
+
+    #[test]
     fn an_image_bigger_than_the_device_allows_is_an_error() {
         let Some(mut r) = renderer() else { return };
         let mut c = cam();
