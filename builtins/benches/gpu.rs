@@ -186,16 +186,25 @@ fn benches(c: &mut Criterion) {
     c.bench_function("cpu render_ids 320x200, 50 objects on a table", |b| {
         b.iter(|| black_box(CpuRenderer.render_ids(&s, &cam, None)))
     });
-    // The solo render of `visible`: one object alone, only its window.
+    // The solo render of `visible`: one object alone (a cup), only the
+    // 40x40 window around its image.
     let solo = Scene {
         items: vec![s.items[5].clone()],
     };
+    let (u, v, _) = cam.project(solo.items[0].pose.t).expect("in front");
+    let (u, v) = (u as u32, v as u32);
     let win = PixelRect {
-        x0: 140,
-        y0: 80,
-        x1: 180,
-        y1: 120,
+        x0: u - 20,
+        y0: v - 20,
+        x1: u + 20,
+        y1: v + 20,
     };
+    let img = r.render_ids(&solo, &cam, Some(win));
+    eprintln!(
+        "solo: {} parts drawn, {} pixels in the window",
+        r.last_draws(),
+        img.count(1)
+    );
     c.bench_function("gpu render_ids 320x200, one object, 40x40 window", |b| {
         b.iter(|| black_box(r.render_ids(&solo, &cam, Some(win))))
     });
