@@ -13,7 +13,10 @@
 //!   `near <= depth <= far`: nearer geometry is clipped away, not drawn;
 //! - no face culling; items are drawn in id order and a fragment must be
 //!   strictly nearer to replace one, so an exact tie goes to the lower id;
-//! - a `window` becomes a scissor rectangle and only it is read back.
+//! - a `window` is drawn alone: the projection maps it onto the viewport
+//!   of a target of its size (rounded up to a power of two), so only its
+//!   pixels are cleared, shaded and read back (on lavapipe a 40x40 window
+//!   of a 320x200 camera takes 0.3 ms where the whole image takes 0.5).
 //!
 //! One colour target, `Rg32Uint`, holds the id and the bits of the depth
 //! along the optical axis (interpolated perspective-correctly from the
@@ -91,10 +94,8 @@ struct GpuMesh {
     buffers: Option<(wgpu::Buffer, wgpu::Buffer, u32)>,
 }
 
-/// The render targets for one image size.
+/// The render targets for one size.
 struct Targets {
-    width: u32,
-    height: u32,
     color: wgpu::Texture,
     color_view: wgpu::TextureView,
     depth_view: wgpu::TextureView,
@@ -112,7 +113,8 @@ pub struct GpuRenderer {
     meshes: FxHashMap<usize, GpuMesh>,
     sweep_at: usize,
     instances: Option<(wgpu::Buffer, u64)>,
-    targets: Option<Targets>,
+    /// Targets by size: the image's, and power-of-two sizes for windows.
+    targets: FxHashMap<(u32, u32), Targets>,
     /// The first error no scope caught (set by the device's handler).
     uncaptured: Arc<Mutex<Option<String>>>,
     lost: Arc<AtomicBool>,
@@ -190,7 +192,7 @@ impl GpuRenderer {
             meshes: FxHashMap::default(),
             sweep_at: 256,
             instances: None,
-            targets: None,
+            targets: FxHashMap::default(),
             uncaptured,
             lost,
             scratch: Vec::new(),
@@ -259,53 +261,57 @@ impl GpuRenderer {
         key
     }
 
-    /// Targets of `width` x `height`, made anew when the size changes.
-    fn targets(&mut self, width: u32, height: u32) -> &Targets {
-        let fits = matches!(&self.targets, Some(t) if t.width == width && t.height == height);
-        if !fits {
-            let size = wgpu::Extent3d {
-                width,
-                height,
-                depth_or_array_layers: 1,
-            };
-            let texture = |format, usage, label| {
-                self.device.create_texture(&wgpu::TextureDescriptor {
-                    label: Some(label),
-                    size,
-                    mip_level_count: 1,
-                    sample_count: 1,
-                    dimension: wgpu::TextureDimension::D2,
-                    format,
-                    usage,
-                    view_formats: &[],
-                })
-            };
-            let color = texture(
-                wgpu::TextureFormat::Rg32Uint,
-                wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-                "ids",
-            );
-            let depth = texture(
-                wgpu::TextureFormat::Depth32Float,
-                wgpu::TextureUsages::RENDER_ATTACHMENT,
-                "depth",
-            );
-            let readback = self.device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("readback"),
-                size: padded_row(width) as u64 * height as u64,
-                usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-                mapped_at_creation: false,
-            });
-            self.targets = Some(Targets {
-                width,
-                height,
+    /// Targets of `width` x `height`, made on first use of the size.
+    fn targets(&mut self, width: u32, height: u32) {
+        if self.targets.contains_key(&(width, height)) {
+            return;
+        }
+        if self.targets.len() >= 16 {
+            // Camera sizes changed many times: start again.
+            self.targets.clear();
+        }
+        let size = wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        };
+        let texture = |format, usage, label| {
+            self.device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size,
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage,
+                view_formats: &[],
+            })
+        };
+        let color = texture(
+            wgpu::TextureFormat::Rg32Uint,
+            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            "ids",
+        );
+        let depth = texture(
+            wgpu::TextureFormat::Depth32Float,
+            wgpu::TextureUsages::RENDER_ATTACHMENT,
+            "depth",
+        );
+        let readback = self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("readback"),
+            size: padded_row(width) as u64 * height as u64,
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        self.targets.insert(
+            (width, height),
+            Targets {
                 color_view: color.create_view(&Default::default()),
                 depth_view: depth.create_view(&Default::default()),
                 color,
                 readback,
-            });
-        }
-        self.targets.as_ref().expect("targets were just made")
+            },
+        );
     }
 
     /// The instance buffer, grown to hold `bytes`.
@@ -368,7 +374,7 @@ impl GpuRenderer {
         }
 
         // One matrix and id per drawn part, in id order.
-        let proj = projection(cam);
+        let proj = projection(cam, &r);
         let view = cam.pose.inverse();
         self.scratch.clear();
         self.draws.clear();
@@ -399,8 +405,16 @@ impl GpuRenderer {
         if bytes > 0 {
             self.instance_buffer(bytes);
         }
-        self.targets(w, h);
-        let t = self.targets.as_ref().expect("targets");
+        // The window is drawn into the corner of a target of its own size
+        // rounded up to a power of two (clearing and copying a whole
+        // 320x200 target costs more than a small window's triangles).
+        let (rw, rh) = (r.x1 - r.x0, r.y1 - r.y0);
+        let size = (
+            rw.next_power_of_two().max(16).min(w),
+            rh.next_power_of_two().max(16).min(h),
+        );
+        self.targets(size.0, size.1);
+        let t = &self.targets[&size];
         let mut enc = self
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("ids") });
@@ -429,7 +443,8 @@ impl GpuRenderer {
                 multiview_mask: None,
             });
             pass.set_pipeline(&self.pipeline);
-            pass.set_scissor_rect(r.x0, r.y0, r.x1 - r.x0, r.y1 - r.y0);
+            pass.set_viewport(0.0, 0.0, rw as f32, rh as f32, 0.0, 1.0);
+            pass.set_scissor_rect(0, 0, rw, rh);
             if let Some((inst, _)) = &self.instances {
                 self.queue.write_buffer(inst, 0, &self.scratch);
                 for (n, key) in self.draws.iter().enumerate() {
@@ -444,17 +459,12 @@ impl GpuRenderer {
                 }
             }
         }
-        let (rw, rh) = (r.x1 - r.x0, r.y1 - r.y0);
         let row = padded_row(rw);
         enc.copy_texture_to_buffer(
             wgpu::TexelCopyTextureInfo {
                 texture: &t.color,
                 mip_level: 0,
-                origin: wgpu::Origin3d {
-                    x: r.x0,
-                    y: r.y0,
-                    z: 0,
-                },
+                origin: wgpu::Origin3d::ZERO,
                 aspect: wgpu::TextureAspect::All,
             },
             wgpu::TexelCopyBufferInfo {
@@ -572,20 +582,28 @@ fn padded_row(width: u32) -> u32 {
 }
 
 /// From the optical frame (x right, y down, z forward, metres) to wgpu's
-/// clip space: `x_ndc = 2 (u - W/2) / W` with `u = f x / z + W/2` (and
-/// likewise for y, flipped: wgpu's y is up, row 0 at the top), `w = z`,
-/// and reversed depth `z_ndc = n (f - z) / (z (f - n))`: 1 at the near
-/// plane, 0 at the far one.
-fn projection(cam: &Camera) -> DMat4 {
+/// clip space, with the pixel rectangle `r` of the image filling the
+/// viewport: `x_ndc = 2 (u - x0) / (x1 - x0) - 1` with `u = f x / z + W/2`
+/// (and likewise for y, flipped: wgpu's y is up, row 0 at the top),
+/// `w = z`, and reversed depth `z_ndc = n (f - z) / (z (f - n))`: 1 at the
+/// near plane, 0 at the far one. For the whole image, `x_ndc = 2 f x / (W
+/// z)`.
+fn projection(cam: &Camera, r: &PixelRect) -> DMat4 {
     let f = cam.focal();
-    let (w, h) = (cam.width as f64, cam.height as f64);
+    let (cx, cy) = (cam.width as f64 / 2.0, cam.height as f64 / 2.0);
+    let (rw, rh) = ((r.x1 - r.x0) as f64, (r.y1 - r.y0) as f64);
     let (n, fa) = (cam.near, cam.far);
     let a = -n / (fa - n);
     let b = n * fa / (fa - n);
     DMat4::from_cols(
-        DVec4::new(2.0 * f / w, 0.0, 0.0, 0.0),
-        DVec4::new(0.0, -2.0 * f / h, 0.0, 0.0),
-        DVec4::new(0.0, 0.0, a, 1.0),
+        DVec4::new(2.0 * f / rw, 0.0, 0.0, 0.0),
+        DVec4::new(0.0, -2.0 * f / rh, 0.0, 0.0),
+        DVec4::new(
+            2.0 * (cx - r.x0 as f64) / rw - 1.0,
+            1.0 - 2.0 * (cy - r.y0 as f64) / rh,
+            a,
+            1.0,
+        ),
         DVec4::new(0.0, 0.0, b, 0.0),
     )
 }
