@@ -841,20 +841,30 @@ mod tests {
             )],
         };
         let full = r.try_render_ids(&s, &cam(), None).expect("render");
-        let win = PixelRect {
-            x0: 150,
-            y0: 10,
-            x1: 400,
-            y1: 50,
-        };
-        let part = r.try_render_ids(&s, &cam(), Some(win)).expect("render");
-        for v in 0..200 {
-            for u in 0..320 {
-                let want = if win.contains(u, v) { full.id(u, v) } else { 0 };
-                assert_eq!(part.id(u, v), want, "({u}, {v})");
+        let rect = |x0, y0, x1, y1| PixelRect { x0, y0, x1, y1 };
+        for win in [
+            rect(150, 10, 400, 50),
+            rect(0, 0, 1, 1),
+            rect(319, 199, 320, 200),
+            rect(37, 11, 250, 199),
+            rect(100, 60, 140, 100),
+        ] {
+            let part = r.try_render_ids(&s, &cam(), Some(win)).expect("render");
+            for v in 0..200 {
+                for u in 0..320 {
+                    let want = if win.contains(u, v) { full.id(u, v) } else { 0 };
+                    assert_eq!(part.id(u, v), want, "{win:?}: ({u}, {v})");
+                    if want != 0 {
+                        let i = v as usize * 320 + u as usize;
+                        assert!((part.depth[i] - full.depth[i]).abs() < 1e-5);
+                    }
+                }
             }
         }
-        assert!(part.count(1) > 0);
+        let inside = r
+            .try_render_ids(&s, &cam(), Some(rect(150, 90, 170, 110)))
+            .expect("render");
+        assert_eq!(inside.count(1), 400);
         let none = PixelRect {
             x0: 10,
             y0: 10,
