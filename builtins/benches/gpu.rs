@@ -1,8 +1,9 @@
 //! Criterion benchmarks of the GPU id renderer (issue 4): a 320x200 id
 //! render of 50 objects on a table, of the KB's kitchen with its PR2, of
 //! the real IAI kitchen + PR2 + 20 objects (needs `../shared/data` or
-//! `ENVISION_DATA`), and of one object alone in a window (the solo render
-//! of `visible`). Device, pipeline and meshes stay alive across
+//! `ENVISION_DATA`), of one object alone in a window (the solo render
+//! of `visible`), and `visible/3` itself (the cup from the KB PR2's camera,
+//! cold and warm full-render cache, as benches/seeing.rs does on the CPU). Device, pipeline and meshes stay alive across
 //! iterations, as they do in an engine. With no GPU adapter every
 //! benchmark says "skipped". Each scene is also rendered by the CPU ray
 //! caster, for comparison on the same machine.
@@ -15,8 +16,10 @@ use envision_builtins::seeing::image::PixelRect;
 use envision_builtins::seeing::raycast::CpuRenderer;
 use envision_builtins::seeing::scene::Scene;
 use envision_builtins::seeing::tessellate;
+use envision_builtins::seeing::visibility::{self, SeeingCache};
 use envision_builtins::seeing::IdRenderer;
 use envision_builtins::world::snapshots::WorldState;
+use envision_builtins::world::{Target, World};
 use envision_interpreter::Machine;
 use rapier3d::glamx::DVec3;
 use std::hint::black_box;
@@ -113,6 +116,25 @@ fn real_kitchen(d: &std::path::Path) -> Machine {
         run(&mut m, &g);
     }
     m
+}
+
+/// The KB PR2's wide stereo camera.
+fn pr2_camera(w: &World) -> Camera {
+    let md = w
+        .models
+        .iter()
+        .find(|md| md.name.name() == "pr2")
+        .expect("pr2");
+    let l = md
+        .def
+        .links
+        .iter()
+        .position(|l| l.name.name() == "wide_stereo_optical_frame")
+        .expect("camera link");
+    Camera {
+        pose: md.links[l],
+        ..camera([0.0; 3], [1.0, 0.0, 0.0])
+    }
 }
 
 /// Bodies, parts and triangles of a scene, and how many of them a render
@@ -222,6 +244,35 @@ fn benches(c: &mut Criterion) {
     c.bench_function("cpu render_ids 320x200, kb kitchen + PR2", |b| {
         b.iter(|| black_box(CpuRenderer.render_ids(&s, &cam, None)))
     });
+
+    // visible/3: the cup from the PR2's camera.
+    let w = k.ext::<WorldState>().current_world().clone();
+    let pc = pr2_camera(&w);
+    let cup = Target::Object(
+        w.find_object(envision_interpreter::Atom::new("cup"))
+            .expect("cup"),
+    );
+    for (name, renderer) in [
+        ("gpu", &mut r as &mut dyn IdRenderer),
+        ("cpu", &mut CpuRenderer),
+    ] {
+        c.bench_function(
+            &format!("visible/3 cup from the PR2, 320x200 {name}, cold cache"),
+            |b| {
+                b.iter(|| {
+                    let mut cache = SeeingCache::default();
+                    black_box(visibility::visibility(&w, &pc, cup, renderer, &mut cache))
+                })
+            },
+        );
+        let mut cache = SeeingCache::default();
+        let f = visibility::visibility(&w, &pc, cup, renderer, &mut cache);
+        eprintln!("visibility of the cup from the PR2 ({name}): {f:.3}");
+        c.bench_function(
+            &format!("visible/3 cup from the PR2, 320x200 {name}, warm cache"),
+            |b| b.iter(|| black_box(visibility::visibility(&w, &pc, cup, renderer, &mut cache))),
+        );
+    }
 
     let Some(d) = data() else {
         eprintln!("skipped: ../shared/data absent (real kitchen + PR2)");
