@@ -13,7 +13,10 @@
 //!   `near <= depth <= far`: nearer geometry is clipped away, not drawn;
 //! - no face culling; items are drawn in id order and a fragment must be
 //!   strictly nearer to replace one, so an exact tie goes to the lower id;
-//! - a `window` becomes a scissor rectangle and only it is read back.
+//! - a `window` is drawn alone: the projection maps it onto the viewport
+//!   of a target of its size (rounded up to a power of two), so only its
+//!   pixels are cleared, shaded and read back (on lavapipe a 40x40 window
+//!   of a 320x200 camera takes 0.3 ms where the whole image takes 0.5).
 //!
 //! One colour target, `Rg32Uint`, holds the id and the bits of the depth
 //! along the optical axis (interpolated perspective-correctly from the
@@ -37,6 +40,8 @@ use super::image::{IdImage, PixelRect, BACKGROUND};
 use super::scene::Scene;
 use super::tessellate;
 use super::IdRenderer;
+use crate::pose::Pose;
+use crate::world::shapes::{self, Bbox};
 use rapier3d::glamx::{DMat4, DVec4};
 use rapier3d::parry::shape::SharedShape;
 use rustc_hash::FxHashMap;
@@ -89,10 +94,8 @@ struct GpuMesh {
     buffers: Option<(wgpu::Buffer, wgpu::Buffer, u32)>,
 }
 
-/// The render targets for one image size.
+/// The render targets for one size.
 struct Targets {
-    width: u32,
-    height: u32,
     color: wgpu::Texture,
     color_view: wgpu::TextureView,
     depth_view: wgpu::TextureView,
@@ -105,11 +108,13 @@ pub struct GpuRenderer {
     queue: wgpu::Queue,
     pipeline: wgpu::RenderPipeline,
     adapter: String,
+    software: bool,
     max_dim: u32,
     meshes: FxHashMap<usize, GpuMesh>,
     sweep_at: usize,
     instances: Option<(wgpu::Buffer, u64)>,
-    targets: Option<Targets>,
+    /// Targets by size: the image's, and power-of-two sizes for windows.
+    targets: FxHashMap<(u32, u32), Targets>,
     /// The first error no scope caught (set by the device's handler).
     uncaptured: Arc<Mutex<Option<String>>>,
     lost: Arc<AtomicBool>,
@@ -182,11 +187,12 @@ impl GpuRenderer {
             queue,
             pipeline,
             adapter: format!("{} ({:?})", info.name, info.backend),
+            software: info.device_type == wgpu::DeviceType::Cpu,
             max_dim: limits.max_texture_dimension_2d,
             meshes: FxHashMap::default(),
             sweep_at: 256,
             instances: None,
-            targets: None,
+            targets: FxHashMap::default(),
             uncaptured,
             lost,
             scratch: Vec::new(),
@@ -200,9 +206,21 @@ impl GpuRenderer {
         &self.adapter
     }
 
+    /// Is the adapter a software rasteriser (Mesa's lavapipe or llvmpipe)?
+    /// On a few CPU cores it is slower than the ray caster (BENCHMARKS.md).
+    pub fn is_software(&self) -> bool {
+        self.software
+    }
+
     /// How many shapes have triangles on the device.
     pub fn cached_meshes(&self) -> usize {
         self.meshes.len()
+    }
+
+    /// How many parts the last render drew (the others were outside the
+    /// view or its window).
+    pub fn last_draws(&self) -> usize {
+        self.draws.len()
     }
 
     /// The mesh of `shape`, tessellated and uploaded on first sight.
@@ -243,53 +261,57 @@ impl GpuRenderer {
         key
     }
 
-    /// Targets of `width` x `height`, made anew when the size changes.
-    fn targets(&mut self, width: u32, height: u32) -> &Targets {
-        let fits = matches!(&self.targets, Some(t) if t.width == width && t.height == height);
-        if !fits {
-            let size = wgpu::Extent3d {
-                width,
-                height,
-                depth_or_array_layers: 1,
-            };
-            let texture = |format, usage, label| {
-                self.device.create_texture(&wgpu::TextureDescriptor {
-                    label: Some(label),
-                    size,
-                    mip_level_count: 1,
-                    sample_count: 1,
-                    dimension: wgpu::TextureDimension::D2,
-                    format,
-                    usage,
-                    view_formats: &[],
-                })
-            };
-            let color = texture(
-                wgpu::TextureFormat::Rg32Uint,
-                wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-                "ids",
-            );
-            let depth = texture(
-                wgpu::TextureFormat::Depth32Float,
-                wgpu::TextureUsages::RENDER_ATTACHMENT,
-                "depth",
-            );
-            let readback = self.device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("readback"),
-                size: padded_row(width) as u64 * height as u64,
-                usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-                mapped_at_creation: false,
-            });
-            self.targets = Some(Targets {
-                width,
-                height,
+    /// Targets of `width` x `height`, made on first use of the size.
+    fn targets(&mut self, width: u32, height: u32) {
+        if self.targets.contains_key(&(width, height)) {
+            return;
+        }
+        if self.targets.len() >= 16 {
+            // Camera sizes changed many times: start again.
+            self.targets.clear();
+        }
+        let size = wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        };
+        let texture = |format, usage, label| {
+            self.device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size,
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage,
+                view_formats: &[],
+            })
+        };
+        let color = texture(
+            wgpu::TextureFormat::Rg32Uint,
+            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            "ids",
+        );
+        let depth = texture(
+            wgpu::TextureFormat::Depth32Float,
+            wgpu::TextureUsages::RENDER_ATTACHMENT,
+            "depth",
+        );
+        let readback = self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("readback"),
+            size: padded_row(width) as u64 * height as u64,
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        self.targets.insert(
+            (width, height),
+            Targets {
                 color_view: color.create_view(&Default::default()),
                 depth_view: depth.create_view(&Default::default()),
                 color,
                 readback,
-            });
-        }
-        self.targets.as_ref().expect("targets were just made")
+            },
+        );
     }
 
     /// The instance buffer, grown to hold `bytes`.
@@ -352,13 +374,16 @@ impl GpuRenderer {
         }
 
         // One matrix and id per drawn part, in id order.
-        let proj = projection(cam);
+        let proj = projection(cam, &r);
         let view = cam.pose.inverse();
         self.scratch.clear();
         self.draws.clear();
         for (k, item) in scene.items.iter().enumerate() {
             let id = k as u32 + 1;
             for part in &item.geometry.parts {
+                if outside(cam, &view, &r, &shapes::part_box(part, &item.pose)) {
+                    continue;
+                }
                 let key = self.mesh(&part.shape);
                 if self.meshes[&key].buffers.is_none() {
                     continue;
@@ -380,8 +405,16 @@ impl GpuRenderer {
         if bytes > 0 {
             self.instance_buffer(bytes);
         }
-        self.targets(w, h);
-        let t = self.targets.as_ref().expect("targets");
+        // The window is drawn into the corner of a target of its own size
+        // rounded up to a power of two (clearing and copying a whole
+        // 320x200 target costs more than a small window's triangles).
+        let (rw, rh) = (r.x1 - r.x0, r.y1 - r.y0);
+        let size = (
+            rw.next_power_of_two().max(16).min(w),
+            rh.next_power_of_two().max(16).min(h),
+        );
+        self.targets(size.0, size.1);
+        let t = &self.targets[&size];
         let mut enc = self
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("ids") });
@@ -410,7 +443,8 @@ impl GpuRenderer {
                 multiview_mask: None,
             });
             pass.set_pipeline(&self.pipeline);
-            pass.set_scissor_rect(r.x0, r.y0, r.x1 - r.x0, r.y1 - r.y0);
+            pass.set_viewport(0.0, 0.0, rw as f32, rh as f32, 0.0, 1.0);
+            pass.set_scissor_rect(0, 0, rw, rh);
             if let Some((inst, _)) = &self.instances {
                 self.queue.write_buffer(inst, 0, &self.scratch);
                 for (n, key) in self.draws.iter().enumerate() {
@@ -425,17 +459,12 @@ impl GpuRenderer {
                 }
             }
         }
-        let (rw, rh) = (r.x1 - r.x0, r.y1 - r.y0);
         let row = padded_row(rw);
         enc.copy_texture_to_buffer(
             wgpu::TexelCopyTextureInfo {
                 texture: &t.color,
                 mip_level: 0,
-                origin: wgpu::Origin3d {
-                    x: r.x0,
-                    y: r.y0,
-                    z: 0,
-                },
+                origin: wgpu::Origin3d::ZERO,
                 aspect: wgpu::TextureAspect::All,
             },
             wgpu::TexelCopyBufferInfo {
@@ -506,6 +535,45 @@ impl GpuRenderer {
     }
 }
 
+/// Can nothing in `b` (a part's world box) be drawn inside `rect`? True
+/// when the box lies wholly nearer than `near`, beyond `far`, or (all in
+/// front of the camera) projects wholly to one side of the rectangle. The
+/// box is loosened by 2 mm and 0.1% first: the tessellated shape stands
+/// out of the exact one by under that. Triangles cost even when they fall
+/// outside the image (a software rasteriser sets each one up), so the
+/// renderer skips such parts.
+fn outside(cam: &Camera, view: &Pose, rect: &PixelRect, b: &Bbox) -> bool {
+    if b.is_empty() {
+        return true;
+    }
+    let b = b.loosened(2e-3 + 1e-3 * (b.max - b.min).max_element());
+    let f = cam.focal();
+    let (cx, cy) = (cam.width as f64 / 2.0, cam.height as f64 / 2.0);
+    let (mut near, mut far) = (true, true);
+    let (mut left, mut right, mut above, mut below) = (true, true, true, true);
+    let mut projectable = true;
+    for i in 0..8 {
+        let p = rapier3d::glamx::DVec3::new(
+            if i & 1 == 0 { b.min.x } else { b.max.x },
+            if i & 2 == 0 { b.min.y } else { b.max.y },
+            if i & 4 == 0 { b.min.z } else { b.max.z },
+        );
+        let c = view.apply(p);
+        near &= c.z < cam.near;
+        far &= c.z > cam.far;
+        if c.z < cam.near * 0.5 {
+            projectable = false;
+            continue;
+        }
+        let (u, v) = (f * c.x / c.z + cx, f * c.y / c.z + cy);
+        left &= u < rect.x0 as f64;
+        right &= u > rect.x1 as f64;
+        above &= v < rect.y0 as f64;
+        below &= v > rect.y1 as f64;
+    }
+    near || far || (projectable && (left || right || above || below))
+}
+
 /// The bytes of a row of `width` pixels, padded to wgpu's 256-byte copy
 /// alignment.
 fn padded_row(width: u32) -> u32 {
@@ -514,20 +582,28 @@ fn padded_row(width: u32) -> u32 {
 }
 
 /// From the optical frame (x right, y down, z forward, metres) to wgpu's
-/// clip space: `x_ndc = 2 (u - W/2) / W` with `u = f x / z + W/2` (and
-/// likewise for y, flipped: wgpu's y is up, row 0 at the top), `w = z`,
-/// and reversed depth `z_ndc = n (f - z) / (z (f - n))`: 1 at the near
-/// plane, 0 at the far one.
-fn projection(cam: &Camera) -> DMat4 {
+/// clip space, with the pixel rectangle `r` of the image filling the
+/// viewport: `x_ndc = 2 (u - x0) / (x1 - x0) - 1` with `u = f x / z + W/2`
+/// (and likewise for y, flipped: wgpu's y is up, row 0 at the top),
+/// `w = z`, and reversed depth `z_ndc = n (f - z) / (z (f - n))`: 1 at the
+/// near plane, 0 at the far one. For the whole image, `x_ndc = 2 f x / (W
+/// z)`.
+fn projection(cam: &Camera, r: &PixelRect) -> DMat4 {
     let f = cam.focal();
-    let (w, h) = (cam.width as f64, cam.height as f64);
+    let (cx, cy) = (cam.width as f64 / 2.0, cam.height as f64 / 2.0);
+    let (rw, rh) = ((r.x1 - r.x0) as f64, (r.y1 - r.y0) as f64);
     let (n, fa) = (cam.near, cam.far);
     let a = -n / (fa - n);
     let b = n * fa / (fa - n);
     DMat4::from_cols(
-        DVec4::new(2.0 * f / w, 0.0, 0.0, 0.0),
-        DVec4::new(0.0, -2.0 * f / h, 0.0, 0.0),
-        DVec4::new(0.0, 0.0, a, 1.0),
+        DVec4::new(2.0 * f / rw, 0.0, 0.0, 0.0),
+        DVec4::new(0.0, -2.0 * f / rh, 0.0, 0.0),
+        DVec4::new(
+            2.0 * (cx - r.x0 as f64) / rw - 1.0,
+            1.0 - 2.0 * (cy - r.y0 as f64) / rh,
+            a,
+            1.0,
+        ),
         DVec4::new(0.0, 0.0, b, 0.0),
     )
 }
@@ -765,20 +841,30 @@ mod tests {
             )],
         };
         let full = r.try_render_ids(&s, &cam(), None).expect("render");
-        let win = PixelRect {
-            x0: 150,
-            y0: 10,
-            x1: 400,
-            y1: 50,
-        };
-        let part = r.try_render_ids(&s, &cam(), Some(win)).expect("render");
-        for v in 0..200 {
-            for u in 0..320 {
-                let want = if win.contains(u, v) { full.id(u, v) } else { 0 };
-                assert_eq!(part.id(u, v), want, "({u}, {v})");
+        let rect = |x0, y0, x1, y1| PixelRect { x0, y0, x1, y1 };
+        for win in [
+            rect(150, 10, 400, 50),
+            rect(0, 0, 1, 1),
+            rect(319, 199, 320, 200),
+            rect(37, 11, 250, 199),
+            rect(100, 60, 140, 100),
+        ] {
+            let part = r.try_render_ids(&s, &cam(), Some(win)).expect("render");
+            for v in 0..200 {
+                for u in 0..320 {
+                    let want = if win.contains(u, v) { full.id(u, v) } else { 0 };
+                    assert_eq!(part.id(u, v), want, "{win:?}: ({u}, {v})");
+                    if want != 0 {
+                        let i = v as usize * 320 + u as usize;
+                        assert!((part.depth[i] - full.depth[i]).abs() < 1e-5);
+                    }
+                }
             }
         }
-        assert!(part.count(1) > 0);
+        let inside = r
+            .try_render_ids(&s, &cam(), Some(rect(150, 90, 170, 110)))
+            .expect("render");
+        assert_eq!(inside.count(1), 400);
         let none = PixelRect {
             x0: 10,
             y0: 10,
@@ -813,6 +899,88 @@ mod tests {
         big.height = 400;
         let b2 = r.try_render_ids(&s, &big, None).expect("render");
         assert!(b2.count(1) > 3 * one.count(1));
+    }
+
+    #[test]
+    fn parts_outside_the_view_are_not_drawn() {
+        let Some(mut r) = renderer() else { return };
+        let c = cam();
+        let s = Scene {
+            items: vec![
+                // Behind the camera, beyond far, left of the image.
+                item(0, ShapeSpec::Sphere(0.3), Pose::from_xyz(-2.0, 0.0, 0.0)),
+                item(1, ShapeSpec::Sphere(0.3), Pose::from_xyz(11.0, 0.0, 0.0)),
+                item(2, ShapeSpec::Sphere(0.3), Pose::from_xyz(1.0, 3.0, 0.0)),
+                // Across the right edge (x right is world -y here).
+                item(3, ShapeSpec::Sphere(0.3), Pose::from_xyz(2.0, -1.5, 0.0)),
+            ],
+        };
+        let img = r.try_render_ids(&s, &c, None).expect("render");
+        assert_eq!(r.last_draws(), 1);
+        assert!(img.count(4) > 100);
+        assert!((0..200).any(|v| img.id(319, v) == 4));
+        // A window away from the ball draws nothing.
+        let win = PixelRect {
+            x0: 0,
+            y0: 0,
+            x1: 100,
+            y1: 100,
+        };
+        r.try_render_ids(&s, &c, Some(win)).expect("render");
+        assert_eq!(r.last_draws(), 0);
+    }
+
+    #[test]
+    fn hundreds_of_bodies_each_show_under_their_own_id() {
+        let Some(mut r) = renderer() else { return };
+        // A 20x15 grid of 4 cm cubes 2 m ahead, 5 cm apart: 300 bodies,
+        // more than the instance buffer first holds.
+        let s = Scene {
+            items: (0..300)
+                .map(|k| {
+                    let (i, j) = ((k % 20) as f64, (k / 20) as f64);
+                    let p = Pose::from_xyz(2.0, 0.475 - 0.05 * i, 0.35 - 0.05 * j);
+                    item(k, ShapeSpec::Box(0.04, 0.04, 0.04), p)
+                })
+                .collect(),
+        };
+        let img = r.try_render_ids(&s, &cam(), None).expect("render");
+        assert_eq!(r.last_draws(), 300);
+        let counts = img.counts();
+        assert_eq!(counts.len(), 300);
+        // Equal cubes at nearly equal depths, fronts 4.3 pixels wide: 4x4
+        // to 5x5 pixels each, and a row or column more of side face for
+        // the cubes off the axis.
+        let (lo, hi) = (
+            counts.values().min().unwrap(),
+            counts.values().max().unwrap(),
+        );
+        assert!(*lo >= 16 && *hi <= 36, "{lo}..{hi}");
+        // Cube k is the k-th from the top left, row by row (x right is
+        // world -y, y down is world -z).
+        let (u, v) = (0..320 * 200)
+            .find(|&i| img.ids[i] == 1)
+            .map(|i| (i % 320, i / 320))
+            .unwrap();
+        assert!(u < 160 && v < 100, "({u}, {v})");
+    }
+
+    #[test]
+    fn render_ids_without_try_gives_an_empty_image_on_failure() {
+        let Some(mut r) = renderer() else { return };
+        let mut c = cam();
+        c.width = r.max_dim + 1;
+        c.height = 2;
+        let s = Scene {
+            items: vec![item(
+                0,
+                ShapeSpec::Sphere(0.3),
+                Pose::from_xyz(2.0, 0.0, 0.0),
+            )],
+        };
+        let img = r.render_ids(&s, &c, None);
+        assert_eq!((img.width, img.height), (c.width, 2));
+        assert_eq!(img.count(1), 0);
     }
 
     #[test]
