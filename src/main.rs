@@ -83,6 +83,13 @@ fn exit_with(m: &mut Machine, code: i32) -> ! {
 }
 
 fn main() {
+    // Mesa's Vulkan and EGL loaders complain on stderr ("XDG_RUNTIME_DIR is
+    // invalid or not set") when opening the GPU renderer on a machine
+    // without a desktop session. They need only a folder; give them the
+    // temporary one, here, while the process has a single thread.
+    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
+        std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir());
+    }
     let args = match parse_args() {
         Ok(a) => a,
         Err(e) => {

@@ -2,9 +2,14 @@
 //!
 //! The GPU renderer is opened at most once per process (adapter, device
 //! and pipeline are expensive) and shared by every engine behind a `Mutex`;
-//! the CPU one is stateless. `auto` takes the GPU when one opened, else
-//! says once on standard error that it uses the CPU; `gpu` without an
-//! adapter is an error for the caller to raise.
+//! the CPU one is stateless. `auto` takes the GPU when a hardware adapter
+//! opened; with none it says once on standard error that it uses the CPU,
+//! and with only a software rasteriser (Mesa's lavapipe or llvmpipe) it
+//! uses the CPU silently, since on a few cores the ray caster answers
+//! `visible/3` several times faster (BENCHMARKS.md). `gpu` takes any
+//! adapter, software included; without one it is an error for the caller
+//! to raise. A GPU render that fails (device lost, out of memory) is done
+//! again on the CPU, said once.
 
 use super::gpu::GpuRenderer;
 use super::raycast::CpuRenderer;
@@ -13,6 +18,7 @@ use std::sync::{Mutex, Once, OnceLock};
 
 static GPU: OnceLock<Result<Mutex<GpuRenderer>, String>> = OnceLock::new();
 static SAID: Once = Once::new();
+static FELL_BACK: Once = Once::new();
 
 /// The shared GPU renderer, opened on first use; `Err` says why there is none.
 fn gpu() -> &'static Result<Mutex<GpuRenderer>, String> {
@@ -22,9 +28,12 @@ fn gpu() -> &'static Result<Mutex<GpuRenderer>, String> {
 /// Run `f` with the renderer the flag value `choice` names (`cpu`, `gpu`
 /// or `auto`; anything else is taken as `auto`). `Err(reason)` only for
 /// `gpu` when no GPU renderer can be opened.
+///
+/// `f` runs a second time, on the CPU, when a GPU render inside it failed;
+/// it must then start afresh (e.g. drop what it cached from the GPU).
 pub fn with_renderer<R>(
     choice: &str,
-    f: impl FnOnce(&mut dyn IdRenderer) -> R,
+    mut f: impl FnMut(&mut dyn IdRenderer) -> R,
 ) -> Result<R, String> {
     if choice == "cpu" {
         return Ok(f(&mut CpuRenderer));
@@ -34,7 +43,20 @@ pub fn with_renderer<R>(
             // A panic in another thread's render leaves the renderer as
             // it was between calls: keep using it.
             let mut r = g.lock().unwrap_or_else(|p| p.into_inner());
-            Ok(f(&mut *r))
+            if choice != "gpu" && r.is_software() {
+                drop(r);
+                return Ok(f(&mut CpuRenderer));
+            }
+            let before = r.failures();
+            let out = f(&mut *r);
+            if r.failures() == before {
+                return Ok(out);
+            }
+            drop(r);
+            FELL_BACK.call_once(|| {
+                eprintln!("% envision: a GPU render failed; rendering on the CPU");
+            });
+            Ok(f(&mut CpuRenderer))
         }
         Err(e) if choice == "gpu" => Err(e.clone()),
         Err(e) => {
@@ -53,7 +75,14 @@ pub fn resolved(choice: &str) -> Result<&'static str, String> {
         return Ok("cpu");
     }
     match gpu() {
-        Ok(_) => Ok("gpu"),
+        Ok(g) => {
+            let software = g.lock().unwrap_or_else(|p| p.into_inner()).is_software();
+            Ok(if choice != "gpu" && software {
+                "cpu"
+            } else {
+                "gpu"
+            })
+        }
         Err(e) if choice == "gpu" => Err(e.clone()),
         Err(_) => Ok("cpu"),
     }
@@ -76,7 +105,8 @@ mod tests {
             Err(e) => assert!(!e.is_empty()),
         }
         let auto = with_renderer("auto", |r| r.name()).expect("auto always renders");
-        assert_eq!(auto, if gpu.is_ok() { "gpu" } else { "cpu" });
+        let hardware = matches!(super::gpu(), Ok(g) if !g.lock().unwrap_or_else(|p| p.into_inner()).is_software());
+        assert_eq!(auto, if hardware { "gpu" } else { "cpu" });
         assert_eq!(resolved("auto"), Ok(auto));
     }
 }

@@ -118,6 +118,8 @@ pub struct GpuRenderer {
     /// The first error no scope caught (set by the device's handler).
     uncaptured: Arc<Mutex<Option<String>>>,
     lost: Arc<AtomicBool>,
+    /// Renders that failed (the caller re-renders on the CPU).
+    failures: u64,
     /// Scratch: the instance bytes of a render and its draws.
     scratch: Vec<u8>,
     draws: Vec<usize>,
@@ -195,6 +197,7 @@ impl GpuRenderer {
             targets: FxHashMap::default(),
             uncaptured,
             lost,
+            failures: 0,
             scratch: Vec::new(),
             draws: Vec::new(),
         })
@@ -210,6 +213,12 @@ impl GpuRenderer {
     /// On a few CPU cores it is slower than the ray caster (BENCHMARKS.md).
     pub fn is_software(&self) -> bool {
         self.software
+    }
+
+    /// How many renders have failed since the renderer opened: a caller
+    /// that sees this grow during its work redoes the work on the CPU.
+    pub fn failures(&self) -> u64 {
+        self.failures
     }
 
     /// How many shapes have triangles on the device.
@@ -685,6 +694,7 @@ impl IdRenderer for GpuRenderer {
         match self.render(scene, cam, window) {
             Ok(img) => img,
             Err(e) => {
+                self.failures += 1;
                 static SAID: AtomicBool = AtomicBool::new(false);
                 if !SAID.swap(true, Ordering::SeqCst) {
                     eprintln!("envision: {e}");

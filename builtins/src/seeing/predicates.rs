@@ -112,11 +112,20 @@ fn flag_camera(m: &mut Machine, pose: Pose) -> Camera {
 /// the flag says `gpu` is `existence_error(gpu_adapter, Reason)`.
 fn rendering<R>(
     m: &mut Machine,
-    f: impl FnOnce(&mut dyn IdRenderer, &mut SeeingCache) -> R,
+    mut f: impl FnMut(&mut dyn IdRenderer, &mut SeeingCache) -> R,
 ) -> PResult<R> {
     let choice = ws(m).flags.renderer;
     let mut cache = std::mem::take(m.ext::<SeeingCache>());
-    let r = backend::with_renderer(choice, |r| f(r, &mut cache));
+    let mut calls = 0;
+    let r = backend::with_renderer(choice, |r| {
+        // A second call is the CPU redoing a failed GPU render: nothing
+        // the GPU left in the cache can be trusted.
+        calls += 1;
+        if calls > 1 {
+            cache = SeeingCache::default();
+        }
+        f(r, &mut cache)
+    });
     *m.ext::<SeeingCache>() = cache;
     r.map_err(|e| PrologError::existence_err("gpu_adapter", Cell::Atom(Atom::new(&e))))
 }
