@@ -8,6 +8,8 @@
 //! benchmark says "skipped". Each scene is also rendered by the CPU ray
 //! caster, for comparison on the same machine.
 
+mod common;
+
 use criterion::{criterion_group, criterion_main, Criterion};
 use envision_builtins::embed::{engine, holds};
 use envision_builtins::seeing::camera::{looking_at, Camera};
@@ -26,18 +28,11 @@ use std::hint::black_box;
 use std::path::PathBuf;
 
 fn data() -> Option<PathBuf> {
-    if let Ok(d) = std::env::var("ENVISION_DATA") {
-        let p = PathBuf::from(d);
-        if p.is_dir() {
-            return Some(p);
-        }
-    }
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/data");
-    p.is_dir().then_some(p)
+    envision_builtins::embed::shared_data()
 }
 
 fn run(m: &mut Machine, g: &str) {
-    assert!(holds(m, g).unwrap_or(false), "{g}");
+    envision_builtins::embed::assert_holds(m, g)
 }
 
 fn scene(m: &mut Machine) -> Scene {
@@ -45,14 +40,7 @@ fn scene(m: &mut Machine) -> Scene {
 }
 
 fn camera(eye: [f64; 3], target: [f64; 3]) -> Camera {
-    Camera {
-        pose: looking_at(DVec3::from(eye), DVec3::from(target)),
-        width: 320,
-        height: 200,
-        vfov: 50f64.to_radians(),
-        near: 0.1,
-        far: 10.0,
-    }
+    Camera::cram(looking_at(DVec3::from(eye), DVec3::from(target)))
 }
 
 /// A table and 49 objects on it (boxes, cylinders, balls) in a 7x7 grid:
@@ -80,41 +68,6 @@ fn kb_kitchen() -> Machine {
     let mut m = engine().expect("engine");
     let kb = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../kb/kitchen.pl");
     run(&mut m, &format!("consult('{}')", kb.display()));
-    m
-}
-
-/// The IAI kitchen, the PR2 and 20 objects on the kitchen island (as in
-/// benches/world.rs).
-fn real_kitchen(d: &std::path::Path) -> Machine {
-    std::env::set_var("ENVISION_PACKAGE_PATH", d.join("packages"));
-    let mut m = engine().expect("engine");
-    run(
-        &mut m,
-        &format!(
-            "load_urdf('{}', kitchen, pose([0,0,0],[0,0,0,1]))",
-            d.join("worlds/kitchen.urdf").display()
-        ),
-    );
-    run(
-        &mut m,
-        &format!(
-            "load_urdf('{}', pr2, pose([0.5,1.5,0],[0,0,1,0]))",
-            d.join("robots/pr2.urdf").display()
-        ),
-    );
-    let mug = d.join("objects/cram/mug.stl");
-    for k in 0..20 {
-        let (x, y) = (-1.35 + 0.15 * (k % 4) as f64, 0.7 + 0.2 * (k / 4) as f64);
-        let g = if k % 2 == 0 {
-            format!(
-                "spawn(o{k}, mug, mesh('{}'), pose([{x},{y},0.9202],[0,0,0,1]))",
-                mug.display()
-            )
-        } else {
-            format!("spawn(o{k}, box, box(0.06, 0.06, 0.1), pose([{x},{y},0.9115],[0,0,0,1]))")
-        };
-        run(&mut m, &g);
-    }
     m
 }
 
@@ -278,7 +231,7 @@ fn benches(c: &mut Criterion) {
         eprintln!("skipped: ../shared/data absent (real kitchen + PR2)");
         return;
     };
-    let mut k = real_kitchen(&d);
+    let mut k = common::kitchen_scene(&d);
     let s = scene(&mut k);
     let cam = camera([0.2, 1.5, 1.4], [-1.0, 1.2, 0.9]);
     describe("real kitchen", &s, &mut r, &cam);

@@ -18,7 +18,7 @@ use rapier3d::glamx::{DQuat, DVec3};
 use std::hint::black_box;
 
 fn run(m: &mut Machine, g: &str) {
-    assert!(holds(m, g).unwrap_or(false), "{g}");
+    envision_builtins::embed::assert_holds(m, g)
 }
 
 /// The kitchen, the PR2 facing the table at (1.2, 0.25), a cup at

@@ -20,7 +20,7 @@ use std::hint::black_box;
 use std::path::PathBuf;
 
 fn run(m: &mut Machine, g: &str) {
-    assert!(holds(m, g).unwrap_or(false), "{g}");
+    envision_builtins::embed::assert_holds(m, g)
 }
 
 fn kitchen() -> Machine {
@@ -32,14 +32,7 @@ fn kitchen() -> Machine {
 }
 
 fn cam(pose: envision_builtins::pose::Pose) -> Camera {
-    Camera {
-        pose,
-        width: 320,
-        height: 200,
-        vfov: 50f64.to_radians(),
-        near: 0.1,
-        far: 10.0,
-    }
+    Camera::cram(pose)
 }
 
 /// The PR2's wide stereo camera.

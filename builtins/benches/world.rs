@@ -5,6 +5,8 @@
 //! without it those benchmarks say "skipped" and only the primitive scene
 //! runs.
 
+mod common;
+
 use criterion::{criterion_group, criterion_main, Criterion};
 use envision_builtins::embed::{engine, holds};
 use envision_builtins::world::snapshots::WorldState;
@@ -15,18 +17,11 @@ use std::hint::black_box;
 use std::path::PathBuf;
 
 fn data() -> Option<PathBuf> {
-    if let Ok(d) = std::env::var("ENVISION_DATA") {
-        let p = PathBuf::from(d);
-        if p.is_dir() {
-            return Some(p);
-        }
-    }
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/data");
-    p.is_dir().then_some(p)
+    envision_builtins::embed::shared_data()
 }
 
 fn run(m: &mut Machine, g: &str) {
-    assert!(holds(m, g).unwrap_or(false), "{g}");
+    envision_builtins::embed::assert_holds(m, g)
 }
 
 /// A static table and 20 objects resting on it in a grid (boxes and
@@ -43,40 +38,6 @@ fn table_scene() -> Machine {
             format!("spawn(o{k}, box, box(0.06, 0.06, 0.1), pose([{x},{y},0.8],[0,0,0,1]))")
         } else {
             format!("spawn(o{k}, cup, cylinder(0.04, 0.1), pose([{x},{y},0.8],[0,0,0,1]))")
-        };
-        run(&mut m, &g);
-    }
-    m
-}
-
-/// The IAI kitchen, the PR2 and 20 objects on the kitchen island.
-fn kitchen_scene(d: &std::path::Path) -> Machine {
-    std::env::set_var("ENVISION_PACKAGE_PATH", d.join("packages"));
-    let mut m = engine().expect("engine");
-    run(
-        &mut m,
-        &format!(
-            "load_urdf('{}', kitchen, pose([0,0,0],[0,0,0,1]))",
-            d.join("worlds/kitchen.urdf").display()
-        ),
-    );
-    run(
-        &mut m,
-        &format!(
-            "load_urdf('{}', pr2, pose([0.5,1.5,0],[0,0,1,0]))",
-            d.join("robots/pr2.urdf").display()
-        ),
-    );
-    let mug = d.join("objects/cram/mug.stl");
-    for k in 0..20 {
-        let (x, y) = (-1.35 + 0.15 * (k % 4) as f64, 0.7 + 0.2 * (k / 4) as f64);
-        let g = if k % 2 == 0 {
-            format!(
-                "spawn(o{k}, mug, mesh('{}'), pose([{x},{y},0.9202],[0,0,0,1]))",
-                mug.display()
-            )
-        } else {
-            format!("spawn(o{k}, box, box(0.06, 0.06, 0.1), pose([{x},{y},0.9115],[0,0,0,1]))")
         };
         run(&mut m, &g);
     }
@@ -107,7 +68,7 @@ fn benches(c: &mut Criterion) {
         eprintln!("skipped: ../shared/data absent (kitchen, PR2 benchmarks)");
         return;
     };
-    let mut k = kitchen_scene(&d);
+    let mut k = common::kitchen_scene(&d);
     let kw = current(&mut k);
     c.bench_function("world_copy/2 kitchen + PR2 + 20 objects (clone)", |b| {
         b.iter(|| black_box(kw.clone()))

@@ -5,6 +5,7 @@
 use envision_interpreter::library::load;
 use envision_interpreter::machine::copy;
 use envision_interpreter::{Cell, Database, Machine, PResult, PrologError};
+use std::path::PathBuf;
 use std::sync::Arc;
 
 /// A fresh engine with every builtin and both preludes.
@@ -59,4 +60,25 @@ pub fn query(m: &mut Machine, goal: &str, want: &[&str]) -> PResult<Option<Vec<O
 /// Does `goal` succeed?
 pub fn holds(m: &mut Machine, goal: &str) -> PResult<bool> {
     Ok(query(m, goal, &[])?.is_some())
+}
+
+/// Run `goal` and panic with it if it does not succeed: for tests and
+/// benches, which set up scenes goal by goal.
+pub fn assert_holds(m: &mut Machine, goal: &str) {
+    assert!(holds(m, goal).unwrap_or(false), "{goal}");
+}
+
+/// The folder of real models made by others (the PR2, the IAI kitchen,
+/// household objects): `ENVISION_DATA` when it names a folder, else
+/// `../shared/data` beside the checkout; `None` when neither exists, and
+/// the tests that need it then say "skipped".
+pub fn shared_data() -> Option<PathBuf> {
+    if let Ok(d) = std::env::var("ENVISION_DATA") {
+        let p = PathBuf::from(d);
+        if p.is_dir() {
+            return Some(p);
+        }
+    }
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/data");
+    p.is_dir().then_some(p)
 }

@@ -9,6 +9,22 @@
 //! and `prelude/world.pl` the relations written in Prolog.
 #![warn(missing_docs)]
 
+/// A deterministic native's table entry (`Builtin` with `Det`), for the
+/// predicate tables of `predicates.rs`, `seeing/` and `reaching/`; the
+/// caller has `Builtin` and `NativeFn::Det` in scope.
+macro_rules! det {
+    ($name:expr, $arity:expr, $f:expr, $modes:expr, $doc:expr) => {
+        Builtin {
+            name: $name,
+            arity: $arity,
+            func: Det($f),
+            modes: $modes,
+            doc: $doc,
+            iso: false,
+        }
+    };
+}
+
 pub mod embed;
 pub mod geometry;
 pub mod kinematics;

@@ -1049,19 +1049,6 @@ fn physics_flags(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     Ok(m.unify(args[1], l))
 }
 
-macro_rules! det {
-    ($name:expr, $arity:expr, $f:expr, $modes:expr, $doc:expr) => {
-        Builtin {
-            name: $name,
-            arity: $arity,
-            func: Det($f),
-            modes: $modes,
-            doc: $doc,
-            iso: false,
-        }
-    };
-}
-
 /// The world predicates.
 pub const WORLD_PREDICATES: &[Builtin] = &[
     det!(

@@ -18,14 +18,7 @@ use std::path::PathBuf;
 use std::sync::{Arc, OnceLock};
 
 fn data() -> Option<PathBuf> {
-    if let Ok(d) = std::env::var("ENVISION_DATA") {
-        let p = PathBuf::from(d);
-        if p.is_dir() {
-            return Some(p);
-        }
-    }
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/data");
-    p.is_dir().then_some(p)
+    envision_builtins::embed::shared_data()
 }
 
 /// The real PR2, loaded once for all tests (its meshes take a while).

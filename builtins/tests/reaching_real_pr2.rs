@@ -12,14 +12,7 @@ use envision_interpreter::Machine;
 use std::path::PathBuf;
 
 fn data() -> Option<PathBuf> {
-    if let Ok(d) = std::env::var("ENVISION_DATA") {
-        let p = PathBuf::from(d);
-        if p.is_dir() {
-            return Some(p);
-        }
-    }
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/data");
-    p.is_dir().then_some(p)
+    envision_builtins::embed::shared_data()
 }
 
 /// An engine with kb/grasps.pl, a robot loaded from `urdf` as `pr2` facing

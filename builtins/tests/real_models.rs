@@ -8,14 +8,7 @@ use envision_interpreter::Machine;
 use std::path::PathBuf;
 
 fn data() -> Option<PathBuf> {
-    if let Ok(d) = std::env::var("ENVISION_DATA") {
-        let p = PathBuf::from(d);
-        if p.is_dir() {
-            return Some(p);
-        }
-    }
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/data");
-    p.is_dir().then_some(p)
+    envision_builtins::embed::shared_data()
 }
 
 macro_rules! need_data {

@@ -280,14 +280,7 @@ fn kitchen() -> (Scene, Ids) {
 }
 
 fn camera(eye: [f64; 3], target: [f64; 3]) -> Camera {
-    Camera {
-        pose: looking_at(DVec3::from(eye), DVec3::from(target)),
-        width: 320,
-        height: 200,
-        vfov: 50f64.to_radians(),
-        near: 0.1,
-        far: 10.0,
-    }
+    Camera::cram(looking_at(DVec3::from(eye), DVec3::from(target)))
 }
 
 /// Pixels of `id` with a 4-neighbour of another id.
@@ -448,14 +441,7 @@ fn gpu_and_cpu_count_the_same_pixels_in_the_kitchen() {
 }
 
 fn data() -> Option<PathBuf> {
-    if let Ok(d) = std::env::var("ENVISION_DATA") {
-        let p = PathBuf::from(d);
-        if p.is_dir() {
-            return Some(p);
-        }
-    }
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/data");
-    p.is_dir().then_some(p)
+    envision_builtins::embed::shared_data()
 }
 
 /// The real models: the IAI kitchen and the PR2 with their meshes, CRAM's

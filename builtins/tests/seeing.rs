@@ -15,18 +15,11 @@ use envision_interpreter::Machine;
 use std::path::PathBuf;
 
 fn data() -> Option<PathBuf> {
-    if let Ok(d) = std::env::var("ENVISION_DATA") {
-        let p = PathBuf::from(d);
-        if p.is_dir() {
-            return Some(p);
-        }
-    }
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/data");
-    p.is_dir().then_some(p)
+    envision_builtins::embed::shared_data()
 }
 
 fn run(m: &mut Machine, g: &str) {
-    assert!(holds(m, g).unwrap_or(false), "{g}");
+    envision_builtins::embed::assert_holds(m, g)
 }
 
 fn kitchen() -> Machine {
@@ -55,12 +48,8 @@ fn camera(w: &World, robot: &str, link: &str, near: f64) -> Camera {
         .position(|l| l.name.name() == link)
         .expect("camera link");
     Camera {
-        pose: md.links[l],
-        width: 320,
-        height: 200,
-        vfov: 50f64.to_radians(),
         near,
-        far: 10.0,
+        ..Camera::cram(md.links[l])
     }
 }
 
@@ -203,6 +192,10 @@ fn border(img: &envision_builtins::seeing::image::IdImage, id: u32) -> usize {
 #[test]
 fn gpu_and_cpu_agree_within_border_pixels() {
     use envision_builtins::seeing::gpu::GpuRenderer;
+    // Mesa's loaders want a runtime folder (the binary sets it likewise).
+    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
+        std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir());
+    }
     let mut gpu = match GpuRenderer::new() {
         Ok(g) => g,
         Err(e) => {

@@ -428,19 +428,6 @@ fn poses_for_seeing(
     )
 }
 
-macro_rules! det {
-    ($name:expr, $arity:expr, $f:expr, $modes:expr, $doc:expr) => {
-        Builtin {
-            name: $name,
-            arity: $arity,
-            func: Det($f),
-            modes: $modes,
-            doc: $doc,
-            iso: false,
-        }
-    };
-}
-
 /// The reaching natives.
 pub const REACHING_PREDICATES: &[Builtin] = &[
     det!(

@@ -27,6 +27,19 @@ pub struct Camera {
 }
 
 impl Camera {
+    /// CRAM's camera (the `camera` flag's default): 320x200 pixels, a 50
+    /// degree vertical field of view, depths 0.1 to 10 m, at `pose`.
+    pub fn cram(pose: Pose) -> Camera {
+        Camera {
+            pose,
+            width: 320,
+            height: 200,
+            vfov: 50f64.to_radians(),
+            near: 0.1,
+            far: 10.0,
+        }
+    }
+
     /// The focal length in pixels.
     pub fn focal(&self) -> f64 {
         (self.height as f64 / 2.0) / (self.vfov / 2.0).tan()
@@ -95,14 +108,7 @@ mod tests {
     use super::*;
 
     fn cam(pose: Pose) -> Camera {
-        Camera {
-            pose,
-            width: 320,
-            height: 200,
-            vfov: 50f64.to_radians(),
-            near: 0.1,
-            far: 10.0,
-        }
+        Camera::cram(pose)
     }
 
     #[test]

@@ -754,14 +754,7 @@ mod tests {
 
     /// Looking along +x from the origin.
     fn cam() -> Camera {
-        Camera {
-            pose: looking_at(DVec3::ZERO, DVec3::X),
-            width: 320,
-            height: 200,
-            vfov: 50f64.to_radians(),
-            near: 0.1,
-            far: 10.0,
-        }
+        Camera::cram(looking_at(DVec3::ZERO, DVec3::X))
     }
 
     /// Pixel centres `c + 0.5 - size/2` within `half` pixels of the centre.

@@ -329,19 +329,6 @@ fn render_ids_png(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     render_file(m, args, true)
 }
 
-macro_rules! det {
-    ($name:expr, $arity:expr, $f:expr, $modes:expr, $doc:expr) => {
-        Builtin {
-            name: $name,
-            arity: $arity,
-            func: Det($f),
-            modes: $modes,
-            doc: $doc,
-            iso: false,
-        }
-    };
-}
-
 /// The seeing predicates.
 pub const SEEING_PREDICATES: &[Builtin] = &[
     det!(

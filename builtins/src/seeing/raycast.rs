@@ -383,14 +383,7 @@ mod tests {
     }
 
     fn cam(pose: Pose) -> Camera {
-        Camera {
-            pose,
-            width: 320,
-            height: 200,
-            vfov: 50f64.to_radians(),
-            near: 0.1,
-            far: 10.0,
-        }
+        Camera::cram(pose)
     }
 
     /// A camera at the origin looking along +x (image right is -y, down -z).

@@ -430,14 +430,7 @@ mod tests {
     }
 
     fn cam_at(eye: [f64; 3], at: [f64; 3]) -> Camera {
-        Camera {
-            pose: looking_at(DVec3::from_array(eye), DVec3::from_array(at)),
-            width: 320,
-            height: 200,
-            vfov: 50f64.to_radians(),
-            near: 0.1,
-            far: 10.0,
-        }
+        Camera::cram(looking_at(DVec3::from_array(eye), DVec3::from_array(at)))
     }
 
     fn world(objs: Vec<Object>) -> World {
