@@ -33,19 +33,47 @@
     ;   Gs = []
     ).
 
+%% '$reach_grasps'(+Type, -Grasps, +Obj, +Pred)
+% As '$reach_grasps'/2; when the caller named Obj and its Type has no
+% grasps, a warning (once per type in an engine) says why nothing will be
+% reachable: a scene that does not load kb/grasps.pl would otherwise see
+% reachable/2 fail without a word.
+'$reach_grasps'(T, Gs, O, Pred) :-
+    '$reach_grasps'(T, Gs),
+    (   Gs == [],
+        nonvar(O)
+    ->  '$reach_no_grasps'(T, Pred)
+    ;   true
+    ).
+
+'$reach_no_grasps'(T, Pred) :-
+    (   nb_current('$reach_no_grasps', L)
+    ->  true
+    ;   L = []
+    ),
+    (   memberchk(T, L)
+    ->  true
+    ;   nb_setval('$reach_no_grasps', [T|L]),
+        print_message(warning,
+                      format("~w: no grasp/4 for objects of type ~q, so none is reachable (kb/grasps.pl declares grasps by type)",
+                             [Pred, T]))
+    ).
+
 '$reachable'(W, R, O, Pred) :-
+    copy_term(O, O0),
     '$reach_objects'(W, R, O, Os, Pred),
     '$reach_arms'(R, Arms),
     '$world_member'(O-T, Os),
-    '$reach_grasps'(T, Gs),
+    '$reach_grasps'(T, Gs, O0, Pred),
     '$reachable'(W, R, O, Arms, Gs, true, [_|_], Pred).
 
 '$reachable_arm'(W, R, O, A, Pred) :-
+    copy_term(O, O0),
     '$reach_objects'(W, R, O, Os, Pred),
     '$reach_arms'(R, Arms0),
     findall(arm(A, B, T), '$world_member'(arm(A, B, T), Arms0), Arms),
     '$world_member'(O-Ty, Os),
-    '$reach_grasps'(Ty, Gs),
+    '$reach_grasps'(Ty, Gs, O0, Pred),
     '$reachable'(W, R, O, Arms, Gs, false, As, Pred),
     '$world_member'(A, As).
 
@@ -68,10 +96,11 @@ reachable_arm(W, R, O, A) :- '$reachable_arm'(W, R, O, A, reachable_arm/4).
 reachable_arm(R, O, A) :- '$reachable_arm'(_, R, O, A, reachable_arm/3).
 
 '$blocking'(W, R, O, Bs, Pred) :-
+    copy_term(O, O0),
     '$reach_objects'(W, R, O, Os, Pred),
     '$reach_arms'(R, Arms),
     '$world_member'(O-T, Os),
-    '$reach_grasps'(T, Gs),
+    '$reach_grasps'(T, Gs, O0, Pred),
     '$blocking'(W, R, O, Arms, Gs, L, Pred),
     sort(L, Bs).
 
@@ -110,7 +139,7 @@ look_at(R, T) :-
 poses_for_reaching(R, O, P) :-
     '$reach_sampled'(R, O, T, poses_for_reaching/3),
     '$reach_arms'(R, Arms),
-    '$reach_grasps'(T, Gs),
+    '$reach_grasps'(T, Gs, O, poses_for_reaching/3),
     '$poses_for_reaching'(R, O, Arms, Gs, P).
 
 %% poses_for_seeing(+Robot, +Obj, -BasePose)

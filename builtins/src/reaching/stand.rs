@@ -12,7 +12,9 @@
 //! through fixed and continuous joints only: the PR2's base, casters and
 //! wheels, not the torso, arms or head, which move anyway) must then be
 //! free of the world, and stand on it: ground under the footprint's centre
-//! and corners at the base's height (no pose past the floor's edge).
+//! and corners at the base's height (no pose past the floor's edge), in
+//! a world that has ground under the robot where it stands now (a world
+//! without a floor, as the IAI kitchen, is taken to be all floor).
 
 use crate::geometry;
 use crate::pose::Pose;
