@@ -11,7 +11,7 @@
 mod common;
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use envision_builtins::embed::{engine, holds};
+use envision_builtins::embed::engine;
 use envision_builtins::seeing::camera::{looking_at, Camera};
 use envision_builtins::seeing::gpu::GpuRenderer;
 use envision_builtins::seeing::image::PixelRect;

@@ -3,7 +3,7 @@
 //! camera never sees the inside of its own head, and queries against one
 //! world state share one full render.
 
-use envision_builtins::embed::{engine, holds};
+use envision_builtins::embed::engine;
 use envision_builtins::seeing::camera::Camera;
 use envision_builtins::seeing::raycast::CpuRenderer;
 use envision_builtins::seeing::scene::Scene;
