@@ -175,6 +175,16 @@ impl Load {
 
 /// Load program text (a file's contents, or the prelude).
 pub fn load_text(m: &mut Machine, text: &str, file: &str) -> PResult<()> {
+    if m.ext::<LoadState>().prelude {
+        // Kept once per file (every engine loads the preludes) for help/1.
+        let mut s =
+            m.db.library_sources
+                .lock()
+                .unwrap_or_else(|e| e.into_inner());
+        if !s.iter().any(|(f, _)| f == file) {
+            s.push((file.to_string(), text.to_string()));
+        }
+    }
     let mut reader = Reader::new(text);
     let mut ld = Load {
         seen: FxHashSet::default(),

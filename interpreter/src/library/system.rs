@@ -926,11 +926,15 @@ fn shell2(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
 
 // -------------------------------------------------------------------- help
 
-/// The `%% name(Args)` doc comments of the prelude for `name/arity` (or any
-/// arity): (arity, head line, prose).
-fn prelude_docs(name: &str, arity: Option<u32>) -> Vec<(u32, String, String)> {
+/// The `%% name(Args)` doc comments of the library sources for
+/// `name/arity` (or any arity): (arity, head line, prose).
+fn prelude_docs(
+    sources: &[(String, String)],
+    name: &str,
+    arity: Option<u32>,
+) -> Vec<(u32, String, String)> {
     let mut out = Vec::new();
-    for (_, text) in crate::library::PRELUDE {
+    for (_, text) in sources {
         let lines: Vec<&str> = text.lines().collect();
         for (i, l) in lines.iter().enumerate() {
             let Some(head) = l.strip_prefix("%% ") else {
@@ -1014,7 +1018,12 @@ fn help1(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
             (ar, format!("{head}: {}\n", n.doc))
         })
         .collect();
-    let mut docs: Vec<(u32, String)> = prelude_docs(name.name(), arity)
+    let sources =
+        m.db.library_sources
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .clone();
+    let mut docs: Vec<(u32, String)> = prelude_docs(&sources, name.name(), arity)
         .into_iter()
         .map(|(ar, head, prose)| {
             if prose.is_empty() {
@@ -1432,11 +1441,15 @@ mod tests {
 
     #[test]
     fn prelude_doc_comments() {
-        let d = prelude_docs("once", Some(1));
+        let src: Vec<(String, String)> = crate::library::PRELUDE
+            .iter()
+            .map(|(f, t)| (f.to_string(), t.to_string()))
+            .collect();
+        let d = prelude_docs(&src, "once", Some(1));
         assert_eq!(d.len(), 1);
         assert!(d[0].1.starts_with("once("));
         assert!(!d[0].2.is_empty());
-        assert!(prelude_docs("once", Some(2)).is_empty());
+        assert!(prelude_docs(&src, "once", Some(2)).is_empty());
     }
 
     #[test]

@@ -449,6 +449,10 @@ pub struct Database {
     pub generation: AtomicU64,
     /// Files loaded so far (absolute paths), for `ensure_loaded/1`.
     pub loaded_files: Mutex<Vec<String>>,
+    /// The sources of the library predicates written in Prolog (every
+    /// prelude consulted as library, the world library's too), by file
+    /// name: `help/1` reads their `%%` doc comments.
+    pub library_sources: Mutex<Vec<(String, String)>>,
 }
 
 impl Default for Database {
@@ -467,6 +471,7 @@ impl Database {
             globals: Mutex::new(FxHashMap::default()),
             generation: AtomicU64::new(0),
             loaded_files: Mutex::new(Vec::new()),
+            library_sources: Mutex::new(Vec::new()),
         }
     }
 
