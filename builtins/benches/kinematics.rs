@@ -57,17 +57,7 @@ fn setup() -> Setup {
 }
 
 fn random_q(c: &Chain, rng: &mut Rng) -> Vec<f64> {
-    (0..c.dof())
-        .map(|k| {
-            let (lo, hi) = (c.lower[k], c.upper[k]);
-            let u = rng.float();
-            if lo.is_finite() && hi.is_finite() {
-                lo + (hi - lo) * u
-            } else {
-                -std::f64::consts::PI + 2.0 * std::f64::consts::PI * u
-            }
-        })
-        .collect()
+    envision_builtins::kinematics::ik::random_configuration(c, rng)
 }
 
 fn targets(s: &Setup, n: usize, seed: u64) -> Vec<Pose> {

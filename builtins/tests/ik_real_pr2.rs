@@ -62,17 +62,7 @@ fn names(def: &ModelDef, c: &Chain) -> Vec<String> {
 }
 
 fn random_q(c: &Chain, rng: &mut Rng) -> Vec<f64> {
-    (0..c.dof())
-        .map(|k| {
-            let (lo, hi) = (c.lower[k], c.upper[k]);
-            let u = rng.float();
-            if lo.is_finite() && hi.is_finite() {
-                lo + (hi - lo) * u
-            } else {
-                -std::f64::consts::PI + 2.0 * std::f64::consts::PI * u
-            }
-        })
-        .collect()
+    envision_builtins::kinematics::ik::random_configuration(c, rng)
 }
 
 /// The PR2 of kb/kitchen.pl: at (-1, 0, 0) facing +y, torso lifted.

@@ -202,6 +202,14 @@ pub fn solve_with_stats(
     None
 }
 
+/// A configuration drawn uniformly within the chain's limits (what the
+/// restarts start from; benches and tests draw FK targets from it too).
+pub fn random_configuration(chain: &Chain, rng: &mut Rng) -> Vec<f64> {
+    (0..chain.dof())
+        .map(|k| random_value(chain, k, rng))
+        .collect()
+}
+
 /// A value of variable `k` uniform within its limits (an unlimited
 /// rotation within (-pi, pi], an unlimited translation within ±1 m).
 fn random_value(chain: &Chain, k: usize, rng: &mut Rng) -> f64 {
@@ -462,7 +470,7 @@ mod tests {
     }
 
     fn random_q(c: &Chain, rng: &mut Rng) -> Vec<f64> {
-        (0..c.dof()).map(|k| random_value(c, k, rng)).collect()
+        random_configuration(c, rng)
     }
 
     /// Success rate over `n` targets from FK of random configurations.
