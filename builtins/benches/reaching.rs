@@ -101,8 +101,9 @@ fn benches(c: &mut Criterion) {
         b.iter(|| black_box(reach::reachable(&w, r, o, &arms, &gs, &mut rng)))
     });
     let mut far = w.clone();
-    far.models[r].base = Pose::from_xyz(-1.8, -0.35, 0.0);
-    far.models[r].update();
+    let md = far.model_mut(r);
+    md.base = Pose::from_xyz(-1.8, -0.35, 0.0);
+    md.update();
     c.bench_function("reach::reachable, 3 m away (Rust API)", |b| {
         b.iter(|| black_box(reach::reachable(&far, r, o, &arms, &gs, &mut rng)))
     });

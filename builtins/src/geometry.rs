@@ -216,7 +216,7 @@ mod tests {
         for k in 0..n {
             let s = 0.05 + 0.2 * rnd();
             let p = Pose::from_xyz_rpy([rnd(), rnd(), rnd()], [0.0, 0.0, 3.0 * rnd()]);
-            w.objects.push(crate::world::objects::Object {
+            w.push_object(crate::world::objects::Object {
                 name: envision_interpreter::Atom::new(&format!("b{k}")),
                 otype: envision_interpreter::Atom::new("box"),
                 geometry: std::sync::Arc::new(boxg(s, s, s)),

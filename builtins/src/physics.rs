@@ -208,12 +208,9 @@ mod tests {
     #[test]
     fn resting_is_stable_falling_is_not_and_the_world_stays() {
         let mut w = World::default();
-        w.objects
-            .push(obj("table", ShapeSpec::Box(1.0, 1.0, 0.1), 0.05, true));
-        w.objects
-            .push(obj("cup", ShapeSpec::Cylinder(0.04, 0.1), 0.1505, false));
-        w.objects
-            .push(obj("ball", ShapeSpec::Sphere(0.05), 1.0, false));
+        w.push_object(obj("table", ShapeSpec::Box(1.0, 1.0, 0.1), 0.05, true));
+        w.push_object(obj("cup", ShapeSpec::Cylinder(0.04, 0.1), 0.1505, false));
+        w.push_object(obj("ball", ShapeSpec::Sphere(0.05), 1.0, false));
         assert!(stable(&w, 0, 0.5));
         assert!(stable(&w, 1, 0.5));
         assert!(!stable(&w, 2, 0.5));

@@ -115,7 +115,7 @@ fn load_urdf(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     }
     let model = Model::new(name, Arc::new(def), base);
     let cur = ws(m).current;
-    ws(m).worlds[cur].models.push(model);
+    ws(m).worlds[cur].push_model(model);
     Ok(true)
 }
 
@@ -272,7 +272,7 @@ fn spawn(m: &mut Machine, args: &[Cell], opts: Cell) -> PResult<bool> {
         color: o.color,
         attached: None,
     };
-    ws(m).worlds[cur].objects.push(obj);
+    ws(m).worlds[cur].push_object(obj);
     Ok(true)
 }
 
@@ -289,23 +289,22 @@ fn spawn5(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
 /// The current world and a target in it.
 pub(crate) fn cur_target(m: &mut Machine, c: Cell) -> PResult<(usize, Target)> {
     let cur = ws(m).current;
-    let w = std::mem::take(&mut ws(m).worlds[cur]);
+    // A copy is two reference counts: the world stays in its table while
+    // the heap is used.
+    let w = ws(m).worlds[cur].clone();
     let r = terms::target(m, &w, c);
-    ws(m).worlds[cur] = w;
     Ok((cur, r?))
 }
 
-/// Run `f` with world `w` taken out of the state (so that the heap can be
-/// used while reading the world).
+/// Run `f` with (a copy-on-write copy of) world `w`, so that the heap can
+/// be used while reading the world.
 pub(crate) fn with_world_ref<R>(
     m: &mut Machine,
     w: usize,
     f: impl FnOnce(&mut Machine, &World) -> R,
 ) -> R {
-    let world = std::mem::take(&mut ws(m).worlds[w]);
-    let r = f(m, &world);
-    ws(m).worlds[w] = world;
-    r
+    let world = ws(m).worlds[w].clone();
+    f(m, &world)
 }
 
 /// `remove(+Obj)`.
@@ -314,7 +313,7 @@ fn remove(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     let w = &mut ws(m).worlds[cur];
     match t {
         Target::Object(i) => {
-            w.objects.remove(i);
+            w.remove_object(i);
         }
         Target::Model(k) => w.remove_model(k),
         Target::Link(..) => {
@@ -399,19 +398,20 @@ fn place(m: &mut Machine, args: &[Cell], trail: bool) -> PResult<bool> {
             ws(m).worlds[cur].set_object_pose(i, p);
         }
         Target::Model(k) => {
-            let w = &mut ws(m).worlds[cur];
-            let name = w.models[k].name;
-            let old = w.models[k].base;
-            w.models[k].base = p;
-            w.models[k].update();
+            let md = ws(m).worlds[cur].model_mut(k);
+            let name = md.name;
+            let old = md.base;
+            md.base = p;
+            md.update();
             if !trail {
                 return Ok(true);
             }
             m.push_undo(Box::new(move |m: &mut Machine| {
                 if let Some(w) = m.ext::<WorldState>().worlds.get_mut(cur) {
                     if let Some(k) = w.find_model(name) {
-                        w.models[k].base = old;
-                        w.models[k].update();
+                        let md = w.model_mut(k);
+                        md.base = old;
+                        md.update();
                     }
                 }
             }));
@@ -518,7 +518,7 @@ fn move_joint(m: &mut Machine, args: &[Cell], trail: bool) -> PResult<bool> {
             .compound(atoms::DOMAIN_ERROR, &[lim, m.deref(args[2])]);
         return Err(terms::custom_error(m, f));
     }
-    let md = &mut ws(m).worlds[cur].models[k];
+    let md = ws(m).worlds[cur].model_mut(k);
     let name = md.name;
     let old = md.joints[ji];
     md.joints[ji] = v;
@@ -530,9 +530,10 @@ fn move_joint(m: &mut Machine, args: &[Cell], trail: bool) -> PResult<bool> {
         if let Some(w) = m.ext::<WorldState>().worlds.get_mut(cur) {
             // By name and checked: the model may have been replaced since.
             if let Some(k) = w.find_model(name) {
-                if let Some(j) = w.models[k].joints.get_mut(ji) {
+                let md = w.model_mut(k);
+                if let Some(j) = md.joints.get_mut(ji) {
                     *j = old;
-                    w.models[k].update();
+                    md.update();
                 }
             }
         }
@@ -574,8 +575,9 @@ fn undo_placement(m: &mut Machine, w: usize, i: usize) {
     m.push_undo(Box::new(move |m: &mut Machine| {
         if let Some(world) = m.ext::<WorldState>().worlds.get_mut(w) {
             if let Some(i) = world.find_object(name) {
-                world.objects[i].pose = pose;
-                world.objects[i].attached = att;
+                let o = world.object_mut(i);
+                o.pose = pose;
+                o.attached = att;
             }
         }
     }));
@@ -597,8 +599,9 @@ fn attach(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     let w = &mut ws(m).worlds[cur];
     let p = w.object_pose(i);
     let lp = w.models[k].links[li];
-    w.objects[i].attached = Some(Attachment {
-        model: w.models[k].name,
+    let model = w.models[k].name;
+    w.object_mut(i).attached = Some(Attachment {
+        model,
         link: li,
         offset: lp.inverse().compose(&p),
     });
@@ -614,8 +617,9 @@ fn detach(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     undo_placement(m, cur, i);
     let w = &mut ws(m).worlds[cur];
     let p = w.object_pose(i);
-    w.objects[i].attached = None;
-    w.objects[i].pose = p;
+    let o = w.object_mut(i);
+    o.attached = None;
+    o.pose = p;
     Ok(true)
 }
 
@@ -672,13 +676,13 @@ fn simulate(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     let mut undo = Vec::with_capacity(moved.len());
     for (i, before, after) in moved {
         undo.push((world.objects[i].name, before));
-        world.objects[i].pose = after;
+        world.object_mut(i).pose = after;
     }
     m.push_undo(Box::new(move |m: &mut Machine| {
         if let Some(world) = m.ext::<WorldState>().worlds.get_mut(w) {
             for (n, p) in undo {
                 if let Some(i) = world.find_object(n) {
-                    world.objects[i].pose = p;
+                    world.object_mut(i).pose = p;
                 }
             }
         }

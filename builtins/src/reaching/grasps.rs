@@ -93,7 +93,7 @@ mod tests {
 
     fn world_with(spec: ShapeSpec, pose: Pose) -> World {
         let mut w = World::default();
-        w.objects.push(Object {
+        w.push_object(Object {
             name: Atom::new("o"),
             otype: Atom::new("t"),
             geometry: Arc::new(Geometry::new(vec![

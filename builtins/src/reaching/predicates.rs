@@ -258,7 +258,7 @@ fn look_at(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     let Some(q) = q else {
         return Ok(false);
     };
-    let md = &mut ws(m).worlds[cur].models[r];
+    let md = ws(m).worlds[cur].model_mut(r);
     let name = md.name;
     let old: Vec<(usize, f64)> = cam.joints.iter().map(|&j| (j, md.joints[j])).collect();
     cam.write(md, &q);
@@ -266,7 +266,7 @@ fn look_at(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
         if let Some(w) = m.ext::<WorldState>().worlds.get_mut(cur) {
             // By name and checked: the model may have been replaced since.
             if let Some(k) = w.find_model(name) {
-                let md = &mut w.models[k];
+                let md = w.model_mut(k);
                 for &(j, v) in &old {
                     if let Some(x) = md.joints.get_mut(j) {
                         *x = v;
@@ -290,7 +290,7 @@ fn sees(w: &World, r: usize, o: usize, cam: &Chain, flags: &PhysicsFlags) -> PRe
         return Ok(false);
     };
     let mut w2 = w.clone();
-    cam.write(&mut w2.models[r], &q);
+    cam.write(w2.model_mut(r), &q);
     let pose = cam.tip_pose(&cam.base_pose(&w2.models[r]), &q);
     let (width, height, vfov, near, far) = flags.camera;
     let camera = Camera {

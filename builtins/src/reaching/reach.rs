@@ -246,7 +246,7 @@ pub fn collisions(
     except: &[BodyId],
     depth: f64,
 ) -> Vec<BodyId> {
-    let mut md = w.models[robot].clone();
+    let mut md = crate::world::objects::Model::clone(&w.models[robot]);
     arm.chain.write(&mut md, q);
     let mine: Vec<(usize, &std::sync::Arc<Geometry>)> = arm_links(&md.def, &arm.chain)
         .into_iter()

@@ -137,8 +137,9 @@ pub fn candidate(at: DVec3, front: f64, z: f64, band: (f64, f64), r: [f64; 3]) -
 /// is unchanged).
 pub fn moved(w: &World, robot: usize, base: &Pose) -> World {
     let mut c = w.clone();
-    c.models[robot].base = *base;
-    c.models[robot].update();
+    let md = c.model_mut(robot);
+    md.base = *base;
+    md.update();
     c
 }
 

@@ -434,10 +434,7 @@ mod tests {
     }
 
     fn world(objs: Vec<Object>) -> World {
-        World {
-            objects: objs,
-            models: Vec::new(),
-        }
+        World::from_parts(objs, Vec::new())
     }
 
     #[test]
@@ -532,7 +529,7 @@ mod tests {
         assert_eq!(cache.full_renders, 1);
         // Another world state is another render.
         let mut w2 = w.clone();
-        w2.objects[0].pose = Pose::from_xyz(2.0, -0.9, 0.5);
+        w2.object_mut(0).pose = Pose::from_xyz(2.0, -0.9, 0.5);
         visibility(&w2, &c, Target::Object(3), &mut CpuRenderer, &mut cache);
         assert_eq!(cache.full_renders, 2);
     }

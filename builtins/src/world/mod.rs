@@ -2,11 +2,17 @@
 //! them.
 //!
 //! A [`World`] is a value: the objects and models it holds, their poses,
-//! joint values and attachments. Shapes and link trees are shared through
-//! `Arc`s, so `Clone` (what `world_copy/2` does) copies poses, not
-//! geometry. An engine keeps its worlds in a [`snapshots::WorldState`]
-//! (`m.ext`), names them with `'$world'(N)` handles, and has one current
-//! world that the predicates without a `W` argument use. The world frame is
+//! joint values and attachments. It is copy-on-write at two levels: the
+//! list of objects (and of models) is one `Arc`, and each object (each
+//! model's state) is another, so `Clone` (what `world_copy/2` and every
+//! timeline snapshot do) is two reference-count increments, and the first
+//! write after a copy copies the list of pointers and the one object or
+//! model it changes, never the others, the link trees or the shapes.
+//! Writes go through [`World::object_mut`], [`World::model_mut`] and the
+//! other `&mut self` methods, which do the copying (`Arc::make_mut`).
+//! An engine keeps its worlds in a [`snapshots::WorldState`] (`m.ext`),
+//! names them with `'$world'(N)` handles, and has one current world that
+//! the predicates without a `W` argument use. The world frame is
 //! right-handed with z up; gravity is -z.
 
 pub mod meshes;
@@ -22,12 +28,17 @@ use shapes::{Bbox, Geometry};
 use std::sync::Arc;
 
 /// A world: everything that is somewhere.
+///
+/// The fields are public to read (`w.objects[i].pose`, `w.models.iter()`);
+/// to change a world use the `&mut self` methods, which copy only what is
+/// shared with another world.
 #[derive(Clone, Default)]
 pub struct World {
-    /// Rigid objects, in spawn order.
-    pub objects: Vec<Object>,
-    /// Articulated models, in load order.
-    pub models: Vec<Model>,
+    /// Rigid objects, in spawn order (shared between copies until written).
+    pub objects: Arc<Vec<Arc<Object>>>,
+    /// Articulated models, in load order (shared between copies until
+    /// written).
+    pub models: Arc<Vec<Arc<Model>>>,
 }
 
 /// What an object reference names.
@@ -51,6 +62,57 @@ pub enum BodyId {
 }
 
 impl World {
+    /// A world of these objects and models.
+    pub fn from_parts(objects: Vec<Object>, models: Vec<Model>) -> World {
+        World {
+            objects: Arc::new(objects.into_iter().map(Arc::new).collect()),
+            models: Arc::new(models.into_iter().map(Arc::new).collect()),
+        }
+    }
+
+    /// Object `i`, to change it: copied first if another world shares it.
+    pub fn object_mut(&mut self, i: usize) -> &mut Object {
+        Arc::make_mut(&mut Arc::make_mut(&mut self.objects)[i])
+    }
+
+    /// Model `k`'s state, to change it: copied first if another world
+    /// shares it (the link tree, `def`, stays shared).
+    pub fn model_mut(&mut self, k: usize) -> &mut Model {
+        Arc::make_mut(&mut Arc::make_mut(&mut self.models)[k])
+    }
+
+    /// Add an object at the end.
+    pub fn push_object(&mut self, o: Object) {
+        Arc::make_mut(&mut self.objects).push(Arc::new(o));
+    }
+
+    /// Add a model at the end.
+    pub fn push_model(&mut self, md: Model) {
+        Arc::make_mut(&mut self.models).push(Arc::new(md));
+    }
+
+    /// Take object `i` out (later objects move down one index).
+    pub fn remove_object(&mut self, i: usize) {
+        Arc::make_mut(&mut self.objects).remove(i);
+    }
+
+    /// Do two worlds share object `i` (no copy made since)? For tests and
+    /// benchmarks of the copy-on-write.
+    pub fn shares_object(&self, other: &World, i: usize) -> bool {
+        match (self.objects.get(i), other.objects.get(i)) {
+            (Some(a), Some(b)) => Arc::ptr_eq(a, b),
+            _ => false,
+        }
+    }
+
+    /// Do two worlds share model `k`'s state?
+    pub fn shares_model(&self, other: &World, k: usize) -> bool {
+        match (self.models.get(k), other.models.get(k)) {
+            (Some(a), Some(b)) => Arc::ptr_eq(a, b),
+            _ => false,
+        }
+    }
+
     /// The object called `name`.
     pub fn find_object(&self, name: Atom) -> Option<usize> {
         self.objects.iter().position(|o| o.name == name)
@@ -86,7 +148,7 @@ impl World {
             let m = self.find_model(a.model)?;
             self.models[m].links.get(a.link).copied()
         });
-        let o = &mut self.objects[i];
+        let o = self.object_mut(i);
         match (&mut o.attached, link_pose) {
             (Some(a), Some(lp)) => a.offset = lp.inverse().compose(&p),
             _ => o.pose = p,
@@ -179,10 +241,11 @@ impl World {
         for i in 0..self.objects.len() {
             if self.objects[i].attached.map(|a| a.model) == Some(name) {
                 let p = self.object_pose(i);
-                self.objects[i].attached = None;
-                self.objects[i].pose = p;
+                let o = self.object_mut(i);
+                o.attached = None;
+                o.pose = p;
             }
         }
-        self.models.remove(m);
+        Arc::make_mut(&mut self.models).remove(m);
     }
 }
