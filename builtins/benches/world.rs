@@ -1,5 +1,6 @@
 //! Criterion benchmarks of the world library (issue 3): `world_copy/2` of a
-//! kitchen + PR2 + 20 objects, `stable/2` in a 20-object scene, contact over
+//! kitchen + PR2 + 20 objects (copy-on-write, issue 10: the copy, the
+//! first write after it, against the deep copy it replaced), `stable/2` in a 20-object scene, contact over
 //! all pairs of the kitchen with 20 objects, and loading the real PR2.
 //! Scenes with real models need `../shared/data` (or `ENVISION_DATA`);
 //! without it those benchmarks say "skipped" and only the primitive scene
@@ -9,10 +10,12 @@ mod common;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use envision_builtins::embed::{engine, holds};
-use envision_builtins::world::snapshots::WorldState;
+use envision_builtins::pose::Pose;
+use envision_builtins::world::objects::{Model, Object};
+use envision_builtins::world::snapshots::{self, WorldState};
 use envision_builtins::world::World;
 use envision_builtins::{geometry, physics, world::meshes};
-use envision_interpreter::Machine;
+use envision_interpreter::{Atom, Machine};
 use std::hint::black_box;
 use std::path::PathBuf;
 
@@ -49,6 +52,15 @@ fn current(m: &mut Machine) -> World {
     s.worlds[s.current].clone()
 }
 
+/// A copy sharing nothing but shapes and link trees: what `World::clone`
+/// did before the world was copy-on-write.
+fn deep_copy(w: &World) -> World {
+    World::from_parts(
+        w.objects.iter().map(|o| Object::clone(o)).collect(),
+        w.models.iter().map(|md| Model::clone(md)).collect(),
+    )
+}
+
 fn benches(c: &mut Criterion) {
     let mut m = table_scene();
     let w = current(&mut m);
@@ -73,14 +85,58 @@ fn benches(c: &mut Criterion) {
     c.bench_function("world_copy/2 kitchen + PR2 + 20 objects (clone)", |b| {
         b.iter(|| black_box(kw.clone()))
     });
+    // What a copy cost before copy-on-write: every object and model state
+    // copied (shapes and link trees were shared then too).
+    c.bench_function(
+        "world_copy/2 kitchen + PR2 + 20 objects (deep copy, the pre-copy-on-write clone)",
+        |b| b.iter(|| black_box(deep_copy(&kw))),
+    );
     c.bench_function(
         "world_copy/2 kitchen + PR2 + 20 objects (native, handle)",
         |b| {
             b.iter(|| {
-                let s = k.ext::<WorldState>();
-                let n = s.copy(0);
+                let n = snapshots::copy(&mut k, 0);
                 // Keep the benchmark's memory flat: drop the copy again.
-                s.worlds.truncate(n);
+                k.ext::<WorldState>().worlds.free(n);
+            })
+        },
+    );
+    // The same with 1,000 copies alive: a copy's cost does not depend on
+    // how many exist.
+    let held: Vec<usize> = (0..1000).map(|_| snapshots::copy(&mut k, 0)).collect();
+    c.bench_function(
+        "world_copy/2 kitchen + PR2 + 20 objects (native, handle, 1,000 copies alive)",
+        |b| {
+            b.iter(|| {
+                let n = snapshots::copy(&mut k, 0);
+                k.ext::<WorldState>().worlds.free(n);
+            })
+        },
+    );
+    for n in held {
+        k.ext::<WorldState>().worlds.free(n);
+    }
+    let pr2 = kw
+        .find_model(Atom::new("pr2"))
+        .expect("the scene has a pr2");
+    let mug = kw.find_object(Atom::new("o0")).expect("the scene has o0");
+    c.bench_function(
+        "first write after a copy: one object's pose (copy + write)",
+        |b| {
+            b.iter(|| {
+                let mut w = kw.clone();
+                w.object_mut(mug).pose = Pose::from_xyz(0.1, 0.2, 0.3);
+                black_box(w)
+            })
+        },
+    );
+    c.bench_function(
+        "first write after a copy: the PR2's state (copy + write, no FK)",
+        |b| {
+            b.iter(|| {
+                let mut w = kw.clone();
+                w.model_mut(pr2).joints[0] = 0.1;
+                black_box(w)
             })
         },
     );

@@ -27,6 +27,7 @@ macro_rules! det {
 
 pub mod embed;
 pub mod geometry;
+pub mod handles;
 pub mod kinematics;
 pub mod physics;
 pub mod pose;
@@ -75,6 +76,7 @@ pub const PRELUDE: &[(&str, &str)] = &[
 
 /// Register every predicate of this crate.
 pub fn register(db: &Database) {
+    db.register_handle_kind(Atom::new("$world"), world::snapshots::world_escape);
     db.register(WORLD);
     db.register(predicates::WORLD_PREDICATES);
     db.register(seeing::predicates::SEEING_PREDICATES);

@@ -16,7 +16,7 @@ use crate::terms::{self, atom, num, text};
 use crate::world::meshes::{self, MeshError};
 use crate::world::objects::{Attachment, Model, Object};
 use crate::world::shapes::{mesh_part, primitive_part, Geometry, ShapeSpec};
-use crate::world::snapshots::WorldState;
+use crate::world::snapshots::{self, WorldState};
 use crate::world::urdf::{self, UrdfError};
 use crate::world::{BodyId, Target, World};
 use envision_interpreter::library::load::{self, LoadState};
@@ -658,12 +658,49 @@ fn set_current_world(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     Ok(true)
 }
 
-/// `world_copy(+W0, -W1)`.
+/// `world_copy(+W0, -W1)`: a copy-on-write copy, owned by the trail
+/// (reclaimed on backtracking over this call unless its handle escaped;
+/// `crate::handles` has the rule).
 fn world_copy(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     let w = terms::world(m, args[0])?;
-    let c = ws(m).copy(w);
+    let c = snapshots::copy(m, w);
     let t = terms::world_term(m, c);
     Ok(m.unify(args[1], t))
+}
+
+/// `world_free(+W)`: reclaim a world now, whoever holds its handle (for
+/// worlds kept by `assert/1`, `nb_setval/2` or a flag).
+fn world_free(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
+    if let Cell::Ref(_) = m.deref(args[0]) {
+        return Err(PrologError::Instantiation);
+    }
+    let w = terms::world(m, args[0])?;
+    if w == 0 || w == ws(m).current {
+        return Err(PrologError::permission_err(
+            "free",
+            "world",
+            m.deref(args[0]),
+        ));
+    }
+    ws(m).worlds.free(w);
+    Ok(true)
+}
+
+/// `world_statistics(-Stats)`: `[live(N), created(C), reclaimed(R),
+/// kept(K)]` for this engine's worlds.
+fn world_statistics(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
+    let s = ws(m).worlds.stats();
+    let mut cells = Vec::with_capacity(4);
+    for (k, v) in [
+        ("live", s.live as i64),
+        ("created", s.created as i64),
+        ("reclaimed", s.reclaimed as i64),
+        ("kept", s.kept as i64),
+    ] {
+        cells.push(m.heap.compound(Atom::new(k), &[Cell::Int(v)]));
+    }
+    let l = m.heap.list(&cells);
+    Ok(m.unify(args[0], l))
 }
 
 /// `simulate(+W, +Seconds)`: runs physics on W itself; backtrackable like
@@ -1186,7 +1223,21 @@ pub const WORLD_PREDICATES: &[Builtin] = &[
         2,
         world_copy,
         "+world, -world",
-        "A copy of a world; changing one never changes the other."
+        "A copy-on-write copy of a world (changing one never changes the other). It is reclaimed when backtracking undoes this call, unless its handle escaped: carried in a findall/3 answer or a caught ball it lives until backtracking over that findall/catch; asserted, nb_setval'd or in a flag it lives until world_free/1. A reclaimed world's handle is existence_error(world, W)."
+    ),
+    det!(
+        "world_free",
+        1,
+        world_free,
+        "+world",
+        "Reclaim a world now (not the current world nor '$world'(0)); its handle is then existence_error(world, W)."
+    ),
+    det!(
+        "world_statistics",
+        1,
+        world_statistics,
+        "-list",
+        "[live(N), created(C), reclaimed(R), kept(K)]: worlds alive, made, reclaimed, and alive until world_free/1."
     ),
     det!(
         "simulate",

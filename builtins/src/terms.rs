@@ -215,7 +215,7 @@ pub fn world(m: &mut Machine, c: Cell) -> PResult<usize> {
             if let Some((f, 1, a)) = m.heap.functor_of(t) {
                 if f.name() == "$world" {
                     if let Cell::Int(n) = m.deref(m.heap.cell(a)) {
-                        if n >= 0 && (n as usize) < m.ext::<WorldState>().worlds.len() {
+                        if n >= 0 && m.ext::<WorldState>().worlds.contains(n as usize) {
                             return Ok(n as usize);
                         }
                     }

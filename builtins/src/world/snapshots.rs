@@ -2,14 +2,20 @@
 //! flags. (Sampling draws from the engine's one generator, the system
 //! library's `Rng`, which `set_random(seed(N))` seeds.)
 //!
-//! Worlds are values named by `'$world'(N)` handles. `world_copy/2` pushes a
-//! clone; handles are never reused within an engine, so a handle kept in a
-//! `findall/3` answer or a timeline stays valid. Changes that the contract
-//! makes backtrackable (`assert_pose/2`, `assert_joint_state/3`) record an
-//! undo closure on the machine's trail that names the world by index and
-//! the body by name: no heap cell is kept (the collector moves them).
+//! Worlds are values named by `'$world'(N)` handles, kept in a
+//! [`HandleTable`]: `world_copy/2` makes a copy-on-write copy owned by the
+//! trail, reclaimed when backtracking undoes the copy unless a copy of its
+//! handle escaped (the rule is in [`crate::handles`]). Handle numbers are
+//! never reused, so a stale handle is an existence error. Changes that the
+//! contract makes backtrackable (`assert_pose/2`, `assert_joint_state/3`)
+//! record an undo closure on the machine's trail that names the world by
+//! handle and the body by name, and checks both: no heap cell is kept (the
+//! collector moves them), and the world may be gone.
 
+use crate::handles::{self, HandleTable, Handles};
 use crate::world::World;
+use envision_interpreter::machine::handles::Escape;
+use envision_interpreter::Machine;
 
 /// The flags of section 7 of the contract.
 #[derive(Clone, Debug)]
@@ -44,11 +50,12 @@ impl Default for PhysicsFlags {
 }
 
 /// The engine-local state of the world library (kept in `m.ext`). It is
-/// `Clone` so that a projection can hand a copy to another engine.
+/// `Clone` so that a projection can hand a copy to another engine (there
+/// every world is kept: that engine's trail does not own them).
 #[derive(Clone)]
 pub struct WorldState {
-    /// Every world of this engine; the index is the handle number.
-    pub worlds: Vec<World>,
+    /// Every live world of this engine, by handle number.
+    pub worlds: HandleTable<World>,
     /// The world the predicates without `W` use.
     pub current: usize,
     /// Physics flags.
@@ -57,9 +64,12 @@ pub struct WorldState {
 
 impl Default for WorldState {
     fn default() -> Self {
+        let mut worlds = HandleTable::default();
+        // World 0, the one a KB builds, lives as long as the engine.
+        let current = worlds.insert_kept(World::default());
         WorldState {
-            worlds: vec![World::default()],
-            current: 0,
+            worlds,
+            current,
             flags: PhysicsFlags::default(),
         }
     }
@@ -73,13 +83,41 @@ impl WorldState {
 
     /// The current world, to change it.
     pub fn current_world_mut(&mut self) -> &mut World {
-        &mut self.worlds[self.current]
+        let c = self.current;
+        &mut self.worlds[c]
     }
+}
 
-    /// Copy world `w` into a new handle.
-    pub fn copy(&mut self, w: usize) -> usize {
-        let c = self.worlds[w].clone();
-        self.worlds.push(c);
-        self.worlds.len() - 1
+/// Where the worlds' table is, for the reclamation rule of
+/// [`crate::handles`]: the current world is never reclaimed under the
+/// engine's feet.
+pub struct WorldHandles;
+
+impl Handles for WorldHandles {
+    type Value = World;
+    fn table(m: &mut Machine) -> &mut HandleTable<World> {
+        &mut m.ext::<WorldState>().worlds
     }
+    fn in_use(m: &mut Machine, id: usize) -> bool {
+        m.ext::<WorldState>().current == id
+    }
+}
+
+/// Copy world `w` (a live handle) into a new handle owned by the trail:
+/// two reference counts, whatever the world holds.
+pub fn copy(m: &mut Machine, w: usize) -> usize {
+    let c = m.ext::<WorldState>().worlds[w].clone();
+    adopt(m, c)
+}
+
+/// Give a world value (a timeline's snapshot, say) a handle, owned by the
+/// trail like a `world_copy/2` result.
+pub fn adopt(m: &mut Machine, w: World) -> usize {
+    handles::create::<WorldHandles>(m, w)
+}
+
+/// The interpreter's hook for `'$world'(N)` copies that escape
+/// backtracking.
+pub fn world_escape(m: &mut Machine, id: i64, how: Escape) {
+    handles::escape::<WorldHandles>(m, id, how)
 }

@@ -6,8 +6,9 @@
 use crate::machine::copy;
 use crate::machine::database::{Builtin, NativeFn::Det};
 use crate::machine::error::{PResult, PrologError};
+use crate::machine::handles::Escape;
 use crate::machine::Machine;
-use crate::term::{atoms, Cell, Store};
+use crate::term::{atoms, Cell, FlatTerm, Store};
 
 /// `call(Goal, Extra...)`: add the extra arguments and meta-call.
 fn call_n(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
@@ -94,6 +95,7 @@ fn findall_add(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
         return Err(PrologError::Instantiation);
     };
     let t = copy::flat_of(&m.heap, args[1]);
+    m.handles_escape(&t, Escape::Carried);
     match m.bags.get_mut(id as usize) {
         Some(b) => b.push(t),
         None => return Err(PrologError::existence_err("findall_bag", args[0])),
@@ -119,6 +121,7 @@ fn findall_collect(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     for t in &bag {
         let mut v = Vec::new();
         items.push(copy::materialize(&mut m.heap, t, &mut v));
+        m.handles_escape(t, Escape::Returned);
     }
     let tail = args[2];
     let l = m.heap.list_with_tail(&items, tail);
@@ -128,7 +131,11 @@ fn findall_collect(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
 /// `'$findall_drop'(Id)`: forget a bag (after an exception).
 fn findall_drop(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     if let Cell::Int(id) = m.deref(args[0]) {
-        m.bags.truncate(id as usize);
+        let id = (id.max(0) as usize).min(m.bags.len());
+        let dropped: Vec<Vec<FlatTerm>> = m.bags.drain(id..).collect();
+        for t in dropped.iter().flatten() {
+            m.handles_escape(t, Escape::Dropped);
+        }
     }
     Ok(true)
 }

@@ -28,6 +28,7 @@ use crate::machine::database::{
     Predicate,
 };
 use crate::machine::error::{Culprit, PResult, PrologError};
+use crate::machine::handles::Escape;
 use crate::machine::Machine;
 use crate::reader::{OpTable, OpType};
 use crate::term::write::{write_term, WriteOptions};
@@ -368,6 +369,7 @@ fn assert_clause(m: &mut Machine, t: Cell, front: bool) -> PResult<bool> {
         m.heap.compound(atoms::NECK, &[head, body])
     };
     let (_, _, clause) = compile_clause(&m.heap, &m.db, term)?;
+    m.handles_escape(&clause.term, Escape::Kept);
     pred.add_clause(clause, front);
     Ok(true)
 }

@@ -26,6 +26,7 @@ use crate::machine::database::{
     NativeFn::{Det, NonDet},
 };
 use crate::machine::error::{Culprit, PResult, PrologError};
+use crate::machine::handles::Escape;
 use crate::machine::Machine;
 use crate::reader::{OpClass, OpType, Quotes};
 use crate::term::{atoms, Atom, Cell, FlatTerm, Store};
@@ -397,6 +398,7 @@ fn create_prolog_flag(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
 /// Keep a copy of a ground value for a flag the engine itself does not read.
 fn store_other_flag(m: &mut Machine, name: Atom, v: Cell) {
     let t = copy::flat_of(&m.heap, v);
+    m.handles_escape(&t, Escape::Kept);
     m.db.flags
         .write()
         .unwrap_or_else(|e| e.into_inner())
@@ -552,6 +554,7 @@ fn key_of(m: &Machine, c: Cell) -> PResult<Atom> {
 fn nb_setval(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     let k = key_of(m, args[0])?;
     let v = copy::flat_of(&m.heap, args[1]);
+    m.handles_escape(&v, Escape::Kept);
     m.db.globals
         .lock()
         .unwrap_or_else(|e| e.into_inner())

@@ -453,6 +453,9 @@ pub struct Database {
     /// prelude consulted as library, the world library's too), by file
     /// name: `help/1` reads their `%%` doc comments.
     pub library_sources: Mutex<Vec<(String, String)>>,
+    /// Handle functors registered by libraries (`'$world'/1`), told when a
+    /// copy of one escapes backtracking (see `handles.rs`).
+    pub handle_kinds: RwLock<Vec<super::handles::HandleKind>>,
 }
 
 impl Default for Database {
@@ -472,7 +475,16 @@ impl Database {
             generation: AtomicU64::new(0),
             loaded_files: Mutex::new(Vec::new()),
             library_sources: Mutex::new(Vec::new()),
+            handle_kinds: RwLock::new(Vec::new()),
         }
+    }
+
+    /// Register a handle functor `name/1` whose escaping copies `hook` is
+    /// told of (once per name: a second registration replaces the hook).
+    pub fn register_handle_kind(&self, name: Atom, hook: super::handles::HandleHook) {
+        let mut k = self.handle_kinds.write().unwrap_or_else(|e| e.into_inner());
+        k.retain(|h| h.name != name);
+        k.push(super::handles::HandleKind { name, hook });
     }
 
     /// The predicate `name/arity`, created (undefined) if it does not exist,

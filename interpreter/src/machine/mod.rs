@@ -25,6 +25,7 @@ pub mod copy;
 pub mod database;
 pub mod error;
 pub mod gc;
+pub mod handles;
 pub mod heap;
 pub mod unify;
 
@@ -1238,13 +1239,20 @@ impl Machine {
             return Err(e);
         }
         let ball = self.error_ball(&e);
+        // Handles in the ball outlive the backtracking that unwinding does;
+        // each throw is balanced by one `Returned` or one `Dropped`.
+        self.handles_escape(&ball, handles::Escape::Carried);
         let aborted = matches!(ball.root(), Cell::Atom(a) if a.name() == "$aborted");
         loop {
             let Some(i) = self.cps.len().checked_sub(1) else {
+                self.handles_escape(&ball, handles::Escape::Dropped);
                 return Err(PrologError::Thrown(ball));
             };
             match self.cps[i].kind {
-                CpKind::Barrier => return Err(PrologError::Thrown(ball)),
+                CpKind::Barrier => {
+                    self.handles_escape(&ball, handles::Escape::Dropped);
+                    return Err(PrologError::Thrown(ball));
+                }
                 CpKind::Catch { active: true } if !aborted => {
                     self.restore(i);
                     let ab = self.cps[i].args_base as usize;
@@ -1255,6 +1263,8 @@ impl Machine {
                     let mut v = Vec::new();
                     let b = copy::materialize(&mut self.heap, &ball, &mut v);
                     if self.unify(catcher, b) {
+                        // The ball's copy is on the heap again.
+                        self.handles_escape(&ball, handles::Escape::Returned);
                         self.next = cont;
                         self.cur_pred = (atoms::CATCH, 3);
                         self.meta_call(recovery)?;
