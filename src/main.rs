@@ -4,8 +4,9 @@
 //! SWI-Prolog's command-line conventions.
 
 use envision_interpreter::library::load::{self, LoadState};
+use envision_interpreter::library::messages;
 use envision_interpreter::machine::copy;
-use envision_interpreter::toplevel::{self, Exit};
+use envision_interpreter::toplevel;
 use envision_interpreter::{Database, Machine, PrologError};
 use std::sync::Arc;
 
@@ -15,8 +16,8 @@ envision: a Prolog in which a robot's knowledge base asks a 3D physics world wha
 Usage: envision [options] [file.pl ...]
 
 Options:
-  -g Goal      run Goal after loading the files (repeatable); a failure or an
-               error exits with status 1
+  -g Goal      run Goal after loading the files (repeatable); a failure
+               exits with status 1, an error with status 2
   -t Goal      run Goal instead of the interactive toplevel (e.g. -t halt)
   -q           quiet: no banner
   --version    print the version and exit
@@ -90,6 +91,12 @@ fn main() {
     if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
         std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir());
     }
+    // A panic is a bug of envision, which the engine reports as
+    // error(system_error(Message), Context); the default hook's "thread
+    // panicked at" lines would come on top. RUST_BACKTRACE=1 keeps them.
+    if std::env::var_os("RUST_BACKTRACE").is_none() {
+        std::panic::set_hook(Box::new(|_| {}));
+    }
     let args = match parse_args() {
         Ok(a) => a,
         Err(e) => {
@@ -113,8 +120,9 @@ fn main() {
 
 fn run(db: Arc<Database>, args: Args) {
     let mut m = Machine::new(db);
-    if let Err(e) = load::load_prelude(&mut m).and_then(|_| envision_builtins::load_prelude(&mut m))
-    {
+    if let Err(e) = toplevel::guarded(&mut m, |m| {
+        load::load_prelude(m).and_then(|_| envision_builtins::load_prelude(m))
+    }) {
         toplevel::print_error(&mut m, &e);
         exit_with(&mut m, 70);
     }
@@ -133,7 +141,7 @@ fn run(db: Arc<Database>, args: Args) {
         if let Ok(mut lf) = m.db.loaded_files.lock() {
             lf.push(abs.display().to_string());
         }
-        match load::consult_file(&mut m, &abs) {
+        match toplevel::guarded(&mut m, |m| load::consult_file(m, &abs)) {
             Ok(()) => {}
             Err(PrologError::Halt(n)) => exit_with(&mut m, n),
             Err(e) => {
@@ -144,40 +152,55 @@ fn run(db: Arc<Database>, args: Args) {
         m.reset();
     }
     if let Some(g) = m.ext::<LoadState>().main_goal.take() {
+        // SWI-Prolog's words and statuses: 1 when main fails, 2 when it
+        // raises an error.
+        let at = match m.ext::<LoadState>().main_origin.take() {
+            Some((file, line)) => format!("{}: ", load::location(&file, line)),
+            None => String::new(),
+        };
         let mut vars = Vec::new();
         let goal = copy::materialize(&mut m.heap, &g, &mut vars);
-        let code = match m.solve_once(goal) {
+        let code = match toplevel::guarded(&mut m, |m| m.solve_once(goal)) {
             Ok(true) => 0,
             Ok(false) => {
-                eprintln!("Warning: goal (initialization main) failed");
+                envision_interpreter::library::flush_all(&mut m);
+                let text = messages::flat_text(&m, &g, true);
+                eprintln!("ERROR: {at}user:{text}: false");
                 1
             }
             Err(PrologError::Halt(n)) => n,
             Err(e) => {
-                toplevel::print_error(&mut m, &e);
-                1
+                let msg = messages::error_message(&mut m, &e);
+                envision_interpreter::library::flush_all(&mut m);
+                let text = messages::flat_text(&m, &g, true);
+                eprintln!("ERROR: {at}user:{text}: {msg}");
+                2
             }
         };
         exit_with(&mut m, code);
     }
+    // A -g goal that fails stops with status 1, one that raises an error
+    // with status 2, as in SWI-Prolog.
     for g in &args.goals {
-        match run_goal_text(&mut m, g) {
+        match toplevel::guarded(&mut m, |m| run_goal_text(m, g)) {
             Ok(true) => {}
             Ok(false) => {
                 envision_interpreter::library::flush_all(&mut m);
-                eprintln!("Warning: goal ({g}) failed");
+                eprintln!("ERROR: -g {g}: false");
                 exit_with(&mut m, 1);
             }
             Err(PrologError::Halt(n)) => exit_with(&mut m, n),
             Err(e) => {
-                toplevel::print_error(&mut m, &e);
-                exit_with(&mut m, 1);
+                let msg = messages::error_message(&mut m, &e);
+                envision_interpreter::library::flush_all(&mut m);
+                eprintln!("ERROR: -g {g}: {msg}");
+                exit_with(&mut m, 2);
             }
         }
         m.reset();
     }
     if let Some(t) = &args.toplevel {
-        let code = match run_goal_text(&mut m, t) {
+        let code = match toplevel::guarded(&mut m, |m| run_goal_text(m, t)) {
             Ok(true) => 0,
             Ok(false) => 1,
             Err(PrologError::Halt(n)) => n,
@@ -194,6 +217,6 @@ fn run(db: Arc<Database>, args: Args) {
             envision_interpreter::VERSION
         );
     }
-    let Exit::Halt(n) = toplevel::run(&mut m);
+    let n = toplevel::run(&mut m);
     exit_with(&mut m, n);
 }

@@ -7,6 +7,12 @@
 //!   queries from it and prints every answer);
 //! - `NAME.args` (optional): extra command-line arguments, one per line,
 //!   placed before the file (`-g`, `main`, `-t`, `halt` ...);
+//!
+//! In `.in` and `.args`, `@TMP@` is a temporary folder of the test run's
+//! own (also `HOME`, `TMPDIR`, `TMP` and `TEMP`), so that cases that write
+//! files never share them with another checkout or run; in the output that
+//! folder is written `@TMP@` again, and the absolute path of `tests/golden`
+//! (file names in loading messages) `@GOLDEN@`.
 //! - `NAME.out`: the expected standard output and standard error, merged
 //!   in the order they were written;
 //! - `NAME.code` (optional, default 0): the expected exit status.
@@ -16,6 +22,7 @@
 //! exit status as well as the text means a crash on the way out cannot
 //! score as a pass.
 
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
@@ -37,7 +44,41 @@ fn cases(dir: &Path) -> Vec<String> {
     names
 }
 
-fn run_case(dir: &Path, name: &str) -> (String, i32) {
+/// A temporary folder of this test run's own, removed when the run ends, so
+/// that two checkouts testing on one machine (or two runs of one) never
+/// share a file.
+struct RunDir(PathBuf);
+
+impl RunDir {
+    fn new() -> RunDir {
+        let nanos = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |d| d.as_nanos());
+        let p =
+            std::env::temp_dir().join(format!("envision-golden-{}-{nanos}", std::process::id()));
+        std::fs::create_dir_all(&p).expect("create the run's temporary folder");
+        RunDir(std::fs::canonicalize(&p).unwrap_or(p))
+    }
+}
+
+impl Drop for RunDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// `@TMP@` in a case's input and arguments is the run's temporary folder.
+fn expand(text: &str, tmp: &Path) -> String {
+    text.replace(TMP, &tmp.display().to_string())
+}
+
+/// The placeholder for the run's temporary folder.
+const TMP: &str = "@TMP@";
+/// The placeholder for the absolute path of `tests/golden` (file names in
+/// loading messages).
+const GOLDEN: &str = "@GOLDEN@";
+
+fn run_case(dir: &Path, name: &str, tmp: &Path) -> (String, i32) {
     let exe = env!("CARGO_BIN_EXE_envision");
     let mut cmd = String::new();
     cmd.push_str(&shell_quote(exe));
@@ -45,7 +86,7 @@ fn run_case(dir: &Path, name: &str) -> (String, i32) {
     if let Ok(a) = std::fs::read_to_string(&args) {
         for l in a.lines().filter(|l| !l.trim().is_empty()) {
             cmd.push(' ');
-            cmd.push_str(&shell_quote(l));
+            cmd.push_str(&shell_quote(&expand(l, tmp)));
         }
     }
     let pl = dir.join(format!("{name}.pl"));
@@ -53,25 +94,36 @@ fn run_case(dir: &Path, name: &str) -> (String, i32) {
         cmd.push(' ');
         cmd.push_str(&shell_quote(&format!("{name}.pl")));
     }
-    let input = dir.join(format!("{name}.in"));
-    if input.exists() {
-        cmd.push_str(&format!(" < {}", shell_quote(&format!("{name}.in"))));
-    } else {
-        cmd.push_str(" < /dev/null");
-    }
+    let input = std::fs::read_to_string(dir.join(format!("{name}.in")))
+        .map(|t| expand(&t, tmp))
+        .unwrap_or_default();
     cmd.push_str(" 2>&1");
-    let out = Command::new("sh")
+    let mut child = Command::new("sh")
         .arg("-c")
         .arg(&cmd)
         .current_dir(dir)
-        .env("HOME", std::env::temp_dir())
-        .stdin(Stdio::null())
-        .output()
+        .env("HOME", tmp)
+        .env("TMPDIR", tmp)
+        .env("TMP", tmp)
+        .env("TEMP", tmp)
+        // A panic's trace would name source lines.
+        .env_remove("RUST_BACKTRACE")
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
         .expect("sh runs");
-    (
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        out.status.code().unwrap_or(-1),
-    )
+    // Feed standard input from a thread so that a case that prints much
+    // before reading cannot deadlock against a full pipe.
+    let mut stdin = child.stdin.take().expect("piped stdin");
+    let feeder = std::thread::spawn(move || {
+        let _ = stdin.write_all(input.as_bytes());
+    });
+    let out = child.wait_with_output().expect("sh finishes");
+    let _ = feeder.join();
+    let text = String::from_utf8_lossy(&out.stdout)
+        .replace(&tmp.display().to_string(), TMP)
+        .replace(&dir.display().to_string(), GOLDEN);
+    (text, out.status.code().unwrap_or(-1))
 }
 
 fn shell_quote(s: &str) -> String {
@@ -81,6 +133,8 @@ fn shell_quote(s: &str) -> String {
 #[test]
 fn golden() {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/golden");
+    let dir = std::fs::canonicalize(&dir).unwrap_or(dir);
+    let tmp = RunDir::new();
     let update = std::env::var_os("UPDATE_GOLDEN").is_some();
     let only = std::env::var("GOLDEN_ONLY").ok();
     let mut failures = Vec::new();
@@ -90,7 +144,7 @@ fn golden() {
         if only.as_deref().is_some_and(|o| !name.contains(o)) {
             continue;
         }
-        let (got, code) = run_case(&dir, name);
+        let (got, code) = run_case(&dir, name, &tmp.0);
         let out_p = dir.join(format!("{name}.out"));
         let code_p = dir.join(format!("{name}.code"));
         let want = std::fs::read_to_string(&out_p).unwrap_or_default();

@@ -19,12 +19,6 @@ use crate::term::{Cell, Store};
 use rustc_hash::FxHashMap;
 use std::io::{BufRead, IsTerminal, Write};
 
-/// What the toplevel loop ends with.
-pub enum Exit {
-    /// End of input or `halt.`: the exit status.
-    Halt(i32),
-}
-
 /// Print text on the current output.
 fn out(m: &mut Machine, s: &str) {
     crate::library::write_out(m, s);
@@ -195,29 +189,22 @@ fn needs_parens(m: &Machine, v: Cell, ops: &crate::reader::OpTable) -> bool {
     }
 }
 
-/// Run a step of a query, turning a panic (a bug in a native, never the
-/// user's fault) into a `system_error` so that the REPL survives it. The
-/// machine is reset afterwards, since a panic may leave its stacks in any
-/// state.
-fn guarded(
+/// Run a step of a query or of the binary's start-up (a `-g` goal, a file's
+/// directives), turning a panic that escaped the solver's own guard (a bug
+/// outside any native, never the user's fault) into
+/// `error(system_error(Message), _)` so that the REPL survives it and the
+/// binary reports it as any other error. The machine is reset afterwards,
+/// since a panic may leave its stacks in any state.
+pub fn guarded<T>(
     m: &mut Machine,
-    f: impl FnOnce(&mut Machine) -> Result<bool, PrologError>,
-) -> Result<bool, PrologError> {
+    f: impl FnOnce(&mut Machine) -> Result<T, PrologError>,
+) -> Result<T, PrologError> {
     let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| f(m)));
     match r {
         Ok(r) => r,
         Err(p) => {
-            let msg = p
-                .downcast_ref::<&str>()
-                .map(|s| s.to_string())
-                .or_else(|| p.downcast_ref::<String>().cloned())
-                .unwrap_or_else(|| "unknown".into());
             m.hard_reset();
-            Err(PrologError::Thrown(crate::term::FlatTerm::atomic(
-                Cell::Atom(crate::term::Atom::new(&format!(
-                    "system_error(internal: {msg})"
-                ))),
-            )))
+            Err(PrologError::from_panic(p.as_ref()))
         }
     }
 }
@@ -301,7 +288,8 @@ fn run_query(
 /// of `user_input`, and queries are parsed out of the same buffer that
 /// `read/1` and `get_char/1` consume, so that a query reading from standard
 /// input gets the text after it.
-pub fn run_batch(m: &mut Machine, input: Box<dyn BufRead>) -> Exit {
+/// Returns the exit status: `halt/1`'s, or 0 at the end of the input.
+pub fn run_batch(m: &mut Machine, input: Box<dyn BufRead>) -> i32 {
     m.ext::<Streams>().set_stdin_source(input);
     loop {
         // Try to read a term from what we have.
@@ -330,13 +318,13 @@ pub fn run_batch(m: &mut Machine, input: Box<dyn BufRead>) -> Exit {
                 };
                 m.ext::<Streams>().stdin_consume(used + rest);
                 if let Some(n) = run_query(m, &rt, &mut |_| Reply::Next) {
-                    return Exit::Halt(n);
+                    return n;
                 }
                 continue;
             }
             Ok(None) => {
                 if eof {
-                    return Exit::Halt(0);
+                    return 0;
                 }
             }
             Err(ReadError::Incomplete) => {
@@ -345,7 +333,7 @@ pub fn run_batch(m: &mut Machine, input: Box<dyn BufRead>) -> Exit {
                         flush(m);
                         eprintln!("ERROR: Syntax error: Unexpected end of file");
                     }
-                    return Exit::Halt(0);
+                    return 0;
                 }
             }
             Err(ReadError::Syntax {
@@ -363,8 +351,9 @@ pub fn run_batch(m: &mut Machine, input: Box<dyn BufRead>) -> Exit {
     }
 }
 
-/// The toplevel: interactive on a terminal, batch otherwise.
-pub fn run(m: &mut Machine) -> Exit {
+/// The toplevel: interactive on a terminal, batch otherwise. Returns the
+/// exit status.
+pub fn run(m: &mut Machine) -> i32 {
     if std::io::stdin().is_terminal() {
         crate::library::repl::run_interactive(m)
     } else {

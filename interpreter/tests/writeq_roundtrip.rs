@@ -1,16 +1,27 @@
 //! `writeq` output reads back as the same term, for every operator case:
 //! prefix, infix and postfix operators of each type and priority, operators
 //! as atoms and as arguments, negative numbers, special atoms, quoted atoms
-//! with escapes, curly terms, lists, strings and deep nesting.
+//! with escapes, curly terms, lists, strings and deep nesting. The term read
+//! back is compared with the original cell by cell, each read from its own
+//! store.
 
-use envision_interpreter::machine::unify::compare;
-use envision_interpreter::reader::{OpTable, OpType, ReadFlags, Reader};
+use envision_interpreter::reader::{OpTable, OpType, Quotes, ReadFlags, Reader};
 use envision_interpreter::term::write::{write_term, WriteOptions};
-use envision_interpreter::term::{Atom, FlatTerm};
+use envision_interpreter::term::{Atom, Cell, FlatTerm, Store};
+use std::collections::HashMap;
+
+/// Double-quoted text as a string object (SWI's default), so that the
+/// cases hold strings as well as code lists.
+fn flags() -> ReadFlags {
+    ReadFlags {
+        double_quotes: Quotes::String,
+        ..ReadFlags::default()
+    }
+}
 
 fn read(text: &str, ops: &OpTable) -> FlatTerm {
     let src = format!("{text} .");
-    match Reader::new(&src).next_term(ops, &ReadFlags::default()) {
+    match Reader::new(&src).next_term(ops, &flags()) {
         Ok(Some(rt)) => rt.term,
         other => panic!("cannot read {text:?}: {other:?}"),
     }
@@ -26,18 +37,151 @@ fn writeq(t: &FlatTerm, ops: &OpTable) -> String {
     s
 }
 
-fn roundtrip(text: &str, ops: &OpTable) {
-    let t = read(text, ops);
-    let w = writeq(&t, ops);
-    let t2 = read(&w, ops);
-    assert!(
-        compare(&t, t.root(), t2.root()).is_eq() && t.nvars == t2.nvars,
-        "{text:?} was written {w:?}, which reads back differently"
-    );
+/// Are `a` and `b` the same term up to the names of their variables (each a
+/// term in its own store)? Both are walked together with an explicit stack,
+/// reading each cell from its own store: a big integer or a string is
+/// compared by value, a compound by name, arity and arguments, and variables
+/// must correspond one to one (the same sharing on both sides).
+fn same_term(a: &FlatTerm, b: &FlatTerm) -> bool {
+    let mut vars_ab: HashMap<u32, u32> = HashMap::new();
+    let mut vars_ba: HashMap<u32, u32> = HashMap::new();
+    let mut work = vec![(a.root(), b.root())];
+    while let Some((x, y)) = work.pop() {
+        match (x, y) {
+            (Cell::Ref(i), Cell::Ref(j)) => {
+                if *vars_ab.entry(i).or_insert(j) != j || *vars_ba.entry(j).or_insert(i) != i {
+                    return false;
+                }
+            }
+            (Cell::Atom(p), Cell::Atom(q)) if p == q => {}
+            (Cell::Int(p), Cell::Int(q)) if p == q => {}
+            (Cell::Flt(p), Cell::Flt(q)) if p.to_bits() == q.to_bits() => {}
+            (Cell::Big(i), Cell::Big(j)) if a.big(i) == b.big(j) => {}
+            (Cell::Str(i), Cell::Str(j)) if a.string(i) == b.string(j) => {}
+            (Cell::Cmp(_) | Cell::Lst(_), Cell::Cmp(_) | Cell::Lst(_)) => {
+                let (Some((f, n, p)), Some((g, k, q))) = (a.functor_of(x), b.functor_of(y)) else {
+                    return false;
+                };
+                if f != g || n != k || matches!(x, Cell::Lst(_)) != matches!(y, Cell::Lst(_)) {
+                    return false;
+                }
+                for i in 0..n {
+                    work.push((a.cell(p + i), b.cell(q + i)));
+                }
+            }
+            _ => return false,
+        }
+    }
+    true
 }
 
-#[test]
-fn every_operator_case_round_trips() {
+/// Write `text`'s term with `write`, read the text back and say how it
+/// differs, if it does.
+fn check_roundtrip(
+    text: &str,
+    ops: &OpTable,
+    write: &dyn Fn(&FlatTerm, &OpTable) -> String,
+) -> Result<(), String> {
+    let t = read(text, ops);
+    let w = write(&t, ops);
+    let src = format!("{w} .");
+    let t2 = match Reader::new(&src).next_term(ops, &flags()) {
+        Ok(Some(rt)) => rt.term,
+        other => {
+            return Err(format!(
+                "{text:?} was written {w:?}, which does not read: {other:?}"
+            ))
+        }
+    };
+    if same_term(&t, &t2) && t.nvars == t2.nvars {
+        Ok(())
+    } else {
+        Err(format!(
+            "{text:?} was written {w:?}, which reads back differently"
+        ))
+    }
+}
+
+fn roundtrip(text: &str, ops: &OpTable) {
+    if let Err(e) = check_roundtrip(text, ops, &writeq) {
+        panic!("{e}");
+    }
+}
+
+/// The cases of every type: operators, numbers, atoms, strings, lists.
+const CASES: &[&str] = &[
+    "a:-b,c;d->e",
+    "(a:-b):-c",
+    "f((a:-b))",
+    "f((a,b))",
+    "f((a;b))",
+    "f(;)",
+    "f(:-, -, [-])",
+    "- 1",
+    "-(1)",
+    "-(-(1))",
+    "- (-1)",
+    "-(a)",
+    "-(-(a))",
+    "1 - -1",
+    "a- (-1)",
+    "2-(3-4)",
+    "(2-3)-4",
+    "(2**3)**4",
+    "2^3^4",
+    "(2^3)^4",
+    "\\+a",
+    "\\+ (a,b)",
+    "- (a,b)",
+    "a=b",
+    "x is 1+2*3",
+    "(1+2)*3",
+    "a mod b",
+    "(a,b) mod c",
+    "f(a mod b, c rem d)",
+    "dynamic foo/1",
+    "[a,b|c]",
+    "[(a:-b)]",
+    "[a|[]]",
+    "{a,b}",
+    "'{}'(x)",
+    "'[]'",
+    "[]",
+    "{}",
+    "'hello world'",
+    "'it''s'",
+    "'\\n\\t\\\\'",
+    "'A'",
+    "'_x'",
+    "f(',', '|', '[]', '{}')",
+    "(a===>b)===>c",
+    "a===>(b===>c)",
+    "a ++ ++",
+    "not_op (not_op a)",
+    "a @@",
+    "(a @@) @@",
+    "a= (\\+b)",
+    "f(a:-b, c)",
+    "a **> b **> c",
+    "(a **> b) **> c",
+    "f(X, Y, X)",
+    "g(_, _)",
+    "1.0e10",
+    "1.5e-7",
+    "-0.0",
+    "123456789012345678901234567890",
+    "-123456789012345678901234567890",
+    "\"codes\"",
+    "f(\"codes\", [\"\"], 0'c)",
+    "[0'a, 0'b]",
+    "0'a",
+    "- - - a",
+    "f(- 1, -(1), - a)",
+    "(:-)",
+    "(- , -)",
+];
+
+fn user_ops() -> OpTable {
     let mut ops = OpTable::with_defaults();
     // User operators of every type, as op/3 would add them.
     ops.add(700, OpType::Xfx, Atom::new("===>"));
@@ -45,76 +189,13 @@ fn every_operator_case_round_trips() {
     ops.add(100, OpType::Yf, Atom::new("++"));
     ops.add(900, OpType::Fx, Atom::new("not_op"));
     ops.add(300, OpType::Xfy, Atom::new("**>"));
-    let cases = [
-        "a:-b,c;d->e",
-        "(a:-b):-c",
-        "f((a:-b))",
-        "f((a,b))",
-        "f((a;b))",
-        "f(;)",
-        "f(:-, -, [-])",
-        "- 1",
-        "-(1)",
-        "-(-(1))",
-        "- (-1)",
-        "-(a)",
-        "-(-(a))",
-        "1 - -1",
-        "a- (-1)",
-        "2-(3-4)",
-        "(2-3)-4",
-        "(2**3)**4",
-        "2^3^4",
-        "(2^3)^4",
-        "\\+a",
-        "\\+ (a,b)",
-        "- (a,b)",
-        "a=b",
-        "x is 1+2*3",
-        "(1+2)*3",
-        "a mod b",
-        "(a,b) mod c",
-        "f(a mod b, c rem d)",
-        "dynamic foo/1",
-        "[a,b|c]",
-        "[(a:-b)]",
-        "[a|[]]",
-        "{a,b}",
-        "'{}'(x)",
-        "'[]'",
-        "[]",
-        "{}",
-        "'hello world'",
-        "'it''s'",
-        "'\\n\\t\\\\'",
-        "'A'",
-        "'_x'",
-        "f(',', '|', '[]', '{}')",
-        "(a===>b)===>c",
-        "a===>(b===>c)",
-        "a ++ ++",
-        "not_op (not_op a)",
-        "a @@",
-        "(a @@) @@",
-        "a= (\\+b)",
-        "f(a:-b, c)",
-        "a **> b **> c",
-        "(a **> b) **> c",
-        "f(X, Y, X)",
-        "g(_, _)",
-        "1.0e10",
-        "1.5e-7",
-        "-0.0",
-        "123456789012345678901234567890",
-        "-123456789012345678901234567890",
-        "\"codes\"",
-        "0'a",
-        "- - - a",
-        "f(- 1, -(1), - a)",
-        "(:-)",
-        "(- , -)",
-    ];
-    for c in cases {
+    ops
+}
+
+#[test]
+fn every_operator_case_round_trips() {
+    let ops = user_ops();
+    for c in CASES {
         roundtrip(c, &ops);
     }
 }
@@ -135,4 +216,70 @@ fn deep_terms_round_trip_without_recursion() {
         .spawn(move || roundtrip(&s, &ops))
         .expect("thread");
     h.join().expect("no stack overflow");
+}
+
+/// The check can fail: writers broken on purpose, each in a way that changes
+/// a compound, a big integer or a string but still writes text that reads,
+/// are caught on the cases they break. (The first version of this test read
+/// both terms' roots from the first term's store, so it compared a compound,
+/// a big integer or a string with itself and passed every one of these.)
+#[test]
+fn a_broken_writer_fails_the_check() {
+    let ops = user_ops();
+    type Writer = Box<dyn Fn(&FlatTerm, &OpTable) -> String>;
+    let broken: Vec<(&str, Writer, &[&str])> = vec![
+        (
+            "drops the parentheses",
+            Box::new(|t, o| writeq(t, o).replace(['(', ')'], " ")),
+            &["f((a,b))", "2-(3-4)", "(2^3)^4", "(1+2)*3"],
+        ),
+        (
+            "drops a big integer's last digit",
+            Box::new(|t, o| {
+                let w = writeq(t, o);
+                if w.len() > 20 && w.ends_with('0') {
+                    w[..w.len() - 1].to_string()
+                } else {
+                    w
+                }
+            }),
+            &[
+                "123456789012345678901234567890",
+                "-123456789012345678901234567890",
+            ],
+        ),
+        (
+            "changes a string's text",
+            Box::new(|t, o| writeq(t, o).replace("codes", "codez")),
+            &["\"codes\"", "f(\"codes\", [])"],
+        ),
+        (
+            "swaps the arguments of a compound",
+            Box::new(|t, o| {
+                writeq(t, o)
+                    .replace("a=b", "b=a")
+                    .replace("a mod b", "b mod a")
+            }),
+            &["a=b", "f(a mod b, c rem d)"],
+        ),
+        (
+            "names every variable the same",
+            Box::new(|t, o| writeq(t, o).replace("_G", "_A").replace("_1", "_0")),
+            &["f(X, Y, X)"],
+        ),
+    ];
+    for (how, w, breaks) in &broken {
+        for c in *breaks {
+            assert!(
+                check_roundtrip(c, &ops, w.as_ref()).is_err(),
+                "a writer that {how} passes the check on {c:?}"
+            );
+        }
+    }
+    // The honest writer passes every case the broken ones fail.
+    for (_, _, breaks) in &broken {
+        for c in *breaks {
+            assert_eq!(check_roundtrip(c, &ops, &writeq), Ok(()), "{c}");
+        }
+    }
 }

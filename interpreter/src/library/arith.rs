@@ -78,15 +78,6 @@ impl Num {
             },
         }
     }
-
-    /// The value as a `BigInt` when it is an integer.
-    pub fn to_bigint(&self) -> Option<BigInt> {
-        match self {
-            Int(i) => Some(BigInt::from(*i)),
-            Big(b) => Some(b.clone()),
-            Flt(_) => None,
-        }
-    }
 }
 
 impl From<i64> for Num {
@@ -696,12 +687,6 @@ pub fn eval(heap: &Heap, t: Cell, ctx: &mut ArithCtx) -> PResult<Num> {
         ctx.vals = vals;
     }
     r
-}
-
-/// Evaluate `t` and build its value on the heap (`is/2` then unifies it).
-pub fn eval_to_cell(heap: &mut Heap, t: Cell, ctx: &mut ArithCtx) -> PResult<Cell> {
-    let n = eval(heap, t, ctx)?;
-    Ok(num_to_cell(heap, n))
 }
 
 fn run(
@@ -1638,20 +1623,6 @@ pub fn partial_cmp_num(a: &Num, b: &Num) -> Option<Ordering> {
     }
 }
 
-/// Compare two numbers by value, exactly (see [`partial_cmp_num`]), as a total
-/// order: NaN equals NaN and is below every other number. For `=:=` and
-/// friends use [`compare_op`], which gets NaN right.
-pub fn compare_num(a: &Num, b: &Num) -> Ordering {
-    match partial_cmp_num(a, b) {
-        Some(o) => o,
-        None => {
-            let a_nan = matches!(a, Flt(f) if f.is_nan());
-            let b_nan = matches!(b, Flt(f) if f.is_nan());
-            b_nan.cmp(&a_nan)
-        }
-    }
-}
-
 /// An arithmetic comparison predicate (ISO 8.7).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum CmpOp {
@@ -1735,59 +1706,6 @@ pub fn cell_to_num(heap: &Heap, c: Cell) -> Option<Num> {
         Cell::Flt(f) => Some(Flt(f)),
         Cell::Big(i) => Some(Num::from_big(heap.big(i).clone())),
         _ => None,
-    }
-}
-
-// ---------------------------------------------------------------------------
-// succ/2 and plus/3.
-
-/// An integer argument of `succ/2` or `plus/3`: `None` for a variable,
-/// `type_error(integer, X)` for anything but an integer.
-fn int_or_var(heap: &Heap, c: Cell) -> PResult<Option<Num>> {
-    let c = heap.deref(c);
-    match c {
-        Cell::Ref(_) => Ok(None),
-        Cell::Int(_) | Cell::Big(_) => Ok(cell_to_num(heap, c)),
-        _ => Err(PrologError::type_err("integer", c)),
-    }
-}
-
-fn natural_or_var(heap: &Heap, c: Cell) -> PResult<Option<Num>> {
-    let n = int_or_var(heap, c)?;
-    if let Some(v) = &n {
-        if is_negative(v) {
-            return Err(PrologError::domain_err("not_less_than_zero", heap.deref(c)));
-        }
-    }
-    Ok(n)
-}
-
-/// The body of `succ(A, B)` (SWI): both arguments are natural numbers or
-/// variables, checked in order. Returns the argument (0 for `A`, 1 for `B`)
-/// to unify with the number, or `None` when the goal fails (`succ(X, 0)`).
-pub fn succ(heap: &Heap, a: Cell, b: Cell) -> PResult<Option<(usize, Num)>> {
-    let x = natural_or_var(heap, a)?;
-    let y = natural_or_var(heap, b)?;
-    match (x, y) {
-        (Some(x), _) => Ok(Some((1, add(x, Int(1))?))),
-        (None, Some(y)) if is_zero(&y) => Ok(None),
-        (None, Some(y)) => Ok(Some((0, sub(y, Int(1))?))),
-        (None, None) => Err(PrologError::Instantiation),
-    }
-}
-
-/// The body of `plus(A, B, C)` (SWI): `A + B = C` with at least two of them
-/// integers, each an integer or a variable (checked in order). Returns the
-/// argument (0, 1 or 2) to unify with the number.
-pub fn plus(heap: &Heap, a: Cell, b: Cell, c: Cell) -> PResult<(usize, Num)> {
-    let x = int_or_var(heap, a)?;
-    let y = int_or_var(heap, b)?;
-    let z = int_or_var(heap, c)?;
-    match (x, y, z) {
-        (Some(x), Some(y), _) => Ok((2, add(x, y)?)),
-        (Some(x), None, Some(z)) => Ok((1, sub(z, x)?)),
-        (None, Some(y), Some(z)) => Ok((0, sub(z, y)?)),
-        _ => Err(PrologError::Instantiation),
     }
 }
 
@@ -2338,12 +2256,6 @@ mod tests {
             assert!(!compare_op(op, &nan, &Int(1)));
         }
         assert!(compare_op(CmpOp::Ne, &nan, &nan));
-        assert_eq!(compare_num(&nan, &nan), Ordering::Equal);
-        assert_eq!(compare_num(&nan, &Flt(f64::NEG_INFINITY)), Ordering::Less);
-        assert_eq!(
-            compare_num(&big("1180591620717411303424"), &Int(5)),
-            Ordering::Greater
-        );
         assert_eq!(CmpOp::from_name("=\\="), Some(CmpOp::Ne));
 
         let mut h = Heap::default();
@@ -2375,8 +2287,8 @@ mod tests {
         assert_eq!(cell_to_num(&h, v), Some(Int(3)));
         let t = build(&mut h, "**(2,100)");
         let mut c = ctx();
-        let r = eval_to_cell(&mut h, t, &mut c).unwrap();
-        assert!(matches!(r, Cell::Big(_)));
+        let n = eval(&h, t, &mut c).unwrap();
+        assert!(matches!(num_to_cell(&mut h, n), Cell::Big(_)));
     }
 
     fn v_addr(c: Cell) -> usize {
@@ -2384,57 +2296,6 @@ mod tests {
             Cell::Ref(a) => a as usize,
             _ => unreachable!(),
         }
-    }
-
-    #[test]
-    fn succ_and_plus() {
-        let mut h = Heap::default();
-        let mut t = |s: &str| build(&mut h, s);
-        let (x, y, three, zero, neg, a, f, big70) = (
-            t("X"),
-            t("Y"),
-            t("3"),
-            t("0"),
-            t("-1"),
-            t("a"),
-            t("1.0"),
-            t("**(2,70)"),
-        );
-        let two = t("2");
-        let formal_of = |r: PResult<Option<(usize, Num)>>| match r {
-            Ok(v) => format!("{v:?}"),
-            Err(e) => formal(&e),
-        };
-        assert_eq!(formal_of(succ(&h, three, x)), "Some((1, Int(4)))");
-        assert_eq!(formal_of(succ(&h, x, three)), "Some((0, Int(2)))");
-        assert_eq!(formal_of(succ(&h, x, zero)), "None");
-        assert_eq!(formal_of(succ(&h, x, y)), "instantiation_error");
-        assert_eq!(
-            formal_of(succ(&h, neg, x)),
-            "domain_error(not_less_than_zero,-1)"
-        );
-        assert_eq!(
-            formal_of(succ(&h, three, neg)),
-            "domain_error(not_less_than_zero,-1)"
-        );
-        assert_eq!(formal_of(succ(&h, a, x)), "type_error(integer,a)");
-        assert_eq!(formal_of(succ(&h, x, f)), "type_error(integer,1.0)");
-        assert!(formal_of(succ(&h, x, big70)).starts_with("type_error(integer,Cmp"));
-        let max = num_to_cell(&mut h, Int(i64::MAX));
-        assert_eq!(
-            succ(&h, max, x).unwrap(),
-            Some((1, big("9223372036854775808")))
-        );
-        let p = |r: PResult<(usize, Num)>| match r {
-            Ok(v) => format!("{v:?}"),
-            Err(e) => formal(&e),
-        };
-        assert_eq!(p(plus(&h, two, three, x)), "(2, Int(5))");
-        assert_eq!(p(plus(&h, two, x, three)), "(1, Int(1))");
-        assert_eq!(p(plus(&h, x, two, three)), "(0, Int(1))");
-        assert_eq!(p(plus(&h, x, y, three)), "instantiation_error");
-        assert_eq!(p(plus(&h, two, a, x)), "type_error(integer,a)");
-        assert_eq!(p(plus(&h, two, three, f)), "type_error(integer,1.0)");
     }
 
     /// Build `((1+1)+1)+...` (or `1+(1+(...))`) `depth` levels deep.

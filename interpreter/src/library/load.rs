@@ -29,6 +29,8 @@ pub struct LoadState {
     pub files: Vec<String>,
     /// `initialization(Goal, main)` goal, run by the binary after loading.
     pub main_goal: Option<FlatTerm>,
+    /// Where that directive stands (file, line), for the messages about it.
+    pub main_origin: Option<(String, usize)>,
     /// True while the prelude is being loaded (its predicates become
     /// library predicates).
     pub prelude: bool,
@@ -292,7 +294,11 @@ fn handle_term(
                     };
                     let ft = copy::flat_of(&m.heap, goal);
                     match when {
-                        "main" => m.ext::<LoadState>().main_goal = Some(ft),
+                        "main" => {
+                            let st = m.ext::<LoadState>();
+                            st.main_goal = Some(ft);
+                            st.main_origin = Some((file.to_string(), line));
+                        }
                         "now" => run_directive(m, &ft, file, line)?,
                         _ => ld.init.push((ft, line)),
                     }

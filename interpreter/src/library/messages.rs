@@ -128,6 +128,7 @@ pub fn ball_message(m: &mut Machine, ball: &FlatTerm) -> String {
                 _ => format!("Syntax error: {what}"),
             }
         }
+        "system_error" => format!("error in system call: {}", term_text(m, arg(0), false)),
         "format" => format!("Format error: {}", term_text(m, arg(0), false)),
         "format_argument_type" => format!(
             "Illegal argument to format sequence ~{}: {}",

@@ -5,7 +5,7 @@
 
 use crate::machine::Machine;
 use crate::reader::{ReadError, Reader};
-use crate::toplevel::{run_query_interactive, Exit};
+use crate::toplevel::run_query_interactive;
 use rustyline::completion::{Completer, Pair};
 use rustyline::error::ReadlineError;
 use rustyline::highlight::Highlighter;
@@ -87,7 +87,7 @@ fn read_key() -> Option<u8> {
 }
 
 /// The interactive loop.
-pub fn run_interactive(m: &mut Machine) -> Exit {
+pub fn run_interactive(m: &mut Machine) -> i32 {
     let interrupt = m.interrupt.clone();
     let _ = ctrlc::set_handler(move || interrupt.store(true, Ordering::Relaxed));
     let mut ed: Editor<PrologHelper, DefaultHistory> = match Editor::new() {
@@ -119,7 +119,7 @@ pub fn run_interactive(m: &mut Machine) -> Exit {
                 if let Some(h) = &hist {
                     let _ = ed.save_history(h);
                 }
-                return Exit::Halt(0);
+                return 0;
             }
         }
         loop {
@@ -147,7 +147,7 @@ pub fn run_interactive(m: &mut Machine) -> Exit {
                         if let Some(h) = &hist {
                             let _ = ed.save_history(h);
                         }
-                        return Exit::Halt(n);
+                        return n;
                     }
                     if buf.trim().is_empty() {
                         buf.clear();

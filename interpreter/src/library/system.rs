@@ -811,6 +811,15 @@ fn to_user_error(m: &mut Machine, s: &str) {
 }
 
 /// `garbage_collect/0`.
+/// `'$panic'(+Text)`: a Rust panic with `Text`, on purpose. Nothing a
+/// program should call: it exists so that tests can show that a panic in
+/// native code (a bug) becomes `error(system_error(Message), Context)` at
+/// every entry point (queries, `-g`, `-t`, directives, initialization).
+fn panic1(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
+    let t = crate::library::messages::term_text(m, args[0], false);
+    panic!("{t}")
+}
+
 fn garbage_collect(m: &mut Machine, _args: &[Cell]) -> PResult<bool> {
     m.gc();
     Ok(true)
@@ -1202,6 +1211,14 @@ fn random_permutation2(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
 
 /// This file's table.
 pub const SYSTEM: &[Builtin] = &[
+    Builtin {
+        name: "$panic",
+        arity: 1,
+        func: Det(panic1),
+        modes: "+term",
+        doc: "A Rust panic, on purpose: tests that panics become system_error.",
+        iso: false,
+    },
     Builtin {
         name: "set_prolog_flag",
         arity: 2,

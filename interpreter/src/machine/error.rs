@@ -41,6 +41,10 @@ pub enum PrologError {
     Syntax(String),
     /// `uninstantiation_error(Culprit)` (Cor.2).
     Uninstantiation(Culprit),
+    /// `system_error(Message)`: the engine failed, not the program (a panic
+    /// in native code becomes this, so that `catch/3` and the toplevel see
+    /// an ordinary ISO error).
+    System(String),
     /// A ball thrown by `throw/1`, already copied off the heap.
     Thrown(FlatTerm),
     /// `halt/0,1` unwinding to the toplevel with an exit status.
@@ -70,6 +74,16 @@ impl PrologError {
     /// `representation_error(What)`.
     pub fn representation_err(what: &str) -> PrologError {
         PrologError::Representation(Atom::new(what))
+    }
+    /// `system_error(Message)` for a panic's payload (the text of
+    /// `panic!`, or "unknown" for a payload that is not text).
+    pub fn from_panic(payload: &(dyn std::any::Any + Send)) -> PrologError {
+        let msg = payload
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| payload.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "unknown".into());
+        PrologError::System(format!("panic: {msg}"))
     }
     /// `evaluation_error(What)`.
     pub fn evaluation_err(what: &str) -> PrologError {

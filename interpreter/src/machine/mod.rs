@@ -987,9 +987,19 @@ impl Machine {
 
     /// Run until the query is proved (`Ok(true)`), fails back to its barrier
     /// (`Ok(false)`) or raises an uncaught error.
+    ///
+    /// A panic in a native (a bug of envision, never the program's fault)
+    /// is caught here and thrown as `error(system_error(Message), Name/Arity)`
+    /// naming the predicate that was running, so that `catch/3` can handle it
+    /// and the choicepoint it unwinds to restores the stacks.
     pub fn run(&mut self) -> PResult<bool> {
         loop {
-            match self.run_inner() {
+            let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| self.run_inner()))
+                .unwrap_or_else(|p| {
+                    self.pending = None;
+                    Err(PrologError::from_panic(p.as_ref()))
+                });
+            match r {
                 Ok(b) => return Ok(b),
                 Err(e) => {
                     if !self.throw(e)? {
@@ -1203,6 +1213,10 @@ impl Machine {
             PrologError::Uninstantiation(c) => {
                 let c = culprit(self, c);
                 self.heap.compound(Atom::new("uninstantiation_error"), &[c])
+            }
+            PrologError::System(msg) => {
+                let a = Cell::Atom(Atom::new(msg));
+                self.heap.compound(Atom::new("system_error"), &[a])
             }
             PrologError::Thrown(f) => {
                 let mut v = Vec::new();

@@ -219,3 +219,46 @@ fn engines_on_threads_share_one_program() {
         vec!["4000"]
     );
 }
+
+/// A native that panics, as a bug in native code would (the world library's
+/// natives are native code too).
+fn panicking(_m: &mut Machine, _args: &[Cell]) -> crate::machine::error::PResult<bool> {
+    let v: Vec<u32> = Vec::new();
+    Ok(v.iter().sum::<u32>() == *v.get(3).expect("a bug in a native"))
+}
+
+#[test]
+fn a_panic_in_a_native_is_a_catchable_system_error() {
+    use crate::machine::database::{Builtin, NativeFn};
+    let db = Arc::new(Database::new());
+    library::register_all(&db);
+    db.register(&[Builtin {
+        name: "buggy",
+        arity: 1,
+        func: NativeFn::Det(panicking),
+        modes: "?term",
+        doc: "Panics.",
+        iso: false,
+    }]);
+    let mut m = Machine::new(db);
+    library::load::load_prelude(&mut m).expect("prelude loads");
+    library::load::load_text(
+        &mut m,
+        "t(X) :- catch(buggy(_), error(system_error(M), C), X = caught(M, C)).
+         u(X) :- member(X, [1, 2, 3]), X >= 2, catch(buggy(X), _, fail) ; X = after.",
+        "test",
+    )
+    .expect("program loads");
+    let caught = answers(&mut m, "t(X)");
+    let recovered = answers(&mut m, "u(X)");
+    let uncaught = answers(&mut m, "buggy(X)");
+    let after = answers(&mut m, "X = still_running");
+    assert_eq!(caught, vec!["caught('panic: a bug in a native',buggy/1)"]);
+    // The catch undoes what the failed branch bound and backtracking goes on.
+    assert_eq!(recovered, vec!["after"]);
+    assert_eq!(
+        uncaught,
+        vec!["error: error in system call: panic: a bug in a native"]
+    );
+    assert_eq!(after, vec!["still_running"]);
+}
