@@ -1251,8 +1251,8 @@ impl Machine {
         if let PrologError::Halt(_) = e {
             return Err(e);
         }
-        let ball = self.error_ball(&e);
-        let aborted = matches!(ball.root(), Cell::Atom(a) if a.name() == "$aborted");
+        let mut ball = self.error_ball(&e);
+        let mut aborted = matches!(ball.root(), Cell::Atom(a) if a.name() == "$aborted");
         loop {
             let Some(i) = self.cps.len().checked_sub(1) else {
                 return Err(PrologError::Thrown(ball));
@@ -1271,11 +1271,24 @@ impl Machine {
                     if self.unify(catcher, b) {
                         self.next = cont;
                         self.cur_pred = (atoms::CATCH, 3);
-                        self.meta_call(recovery)?;
-                        if self.pending.is_none() {
-                            self.cont = self.next;
+                        match self.meta_call(recovery) {
+                            Ok(()) => {
+                                if self.pending.is_none() {
+                                    self.cont = self.next;
+                                }
+                                return Ok(true);
+                            }
+                            // A recovery that cannot start (a variable, a
+                            // number) raises its error to the catches
+                            // outside this one.
+                            Err(e) => {
+                                self.pending = None;
+                                ball = self.error_ball(&e);
+                                aborted =
+                                    matches!(ball.root(), Cell::Atom(a) if a.name() == "$aborted");
+                                continue;
+                            }
                         }
-                        return Ok(true);
                     }
                     self.undo_trail(mark);
                 }

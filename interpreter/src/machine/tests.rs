@@ -262,3 +262,19 @@ fn a_panic_in_a_native_is_a_catchable_system_error() {
     );
     assert_eq!(after, vec!["still_running"]);
 }
+
+#[test]
+fn an_error_of_a_recovery_goes_to_the_outer_catch() {
+    let mut m = machine(PROG);
+    // The inner catcher (a variable) takes the instantiation error of the
+    // goal; its recovery (a variable too) raises another, which the outer
+    // catch must see rather than the query.
+    assert_eq!(
+        answers(&mut m, "catch(catch(_, _, _), error(X, _), true)"),
+        vec!["instantiation_error"]
+    );
+    assert_eq!(
+        answers(&mut m, "catch(catch(throw(a), a, 1), error(X, _), true)"),
+        vec!["type_error(callable,1)"]
+    );
+}
