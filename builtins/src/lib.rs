@@ -25,12 +25,14 @@ macro_rules! det {
     };
 }
 
+pub mod designators;
 pub mod embed;
 pub mod geometry;
 pub mod kinematics;
 pub mod physics;
 pub mod pose;
 pub mod predicates;
+pub mod process_modules;
 pub mod reaching;
 pub mod seeing;
 pub mod terms;
@@ -71,6 +73,18 @@ pub const PRELUDE: &[(&str, &str)] = &[
         "builtins/prelude/reaching.pl",
         include_str!("../prelude/reaching.pl"),
     ),
+    (
+        "builtins/prelude/designators.pl",
+        include_str!("../prelude/designators.pl"),
+    ),
+    (
+        "builtins/prelude/process_modules.pl",
+        include_str!("../prelude/process_modules.pl"),
+    ),
+    (
+        "builtins/prelude/plans.pl",
+        include_str!("../prelude/plans.pl"),
+    ),
 ];
 
 /// Register every predicate of this crate.
@@ -79,6 +93,8 @@ pub fn register(db: &Database) {
     db.register(predicates::WORLD_PREDICATES);
     db.register(seeing::predicates::SEEING_PREDICATES);
     db.register(reaching::predicates::REACHING_PREDICATES);
+    db.register(process_modules::PROCESS_MODULE_PREDICATES);
+    db.register(designators::DESIGNATOR_PREDICATES);
 }
 
 /// Consult [`PRELUDE`] as library predicates (call after the interpreter's

@@ -29,7 +29,7 @@ use rapier3d::glamx::DVec3;
 use std::any::Any;
 
 /// Name the public predicate given as `Name/Arity` in errors.
-fn set_ctx(m: &mut Machine, c: Cell) {
+pub(crate) fn set_ctx(m: &mut Machine, c: Cell) {
     let t = m.deref(c);
     if let Some((f, 2, a)) = m.heap.functor_of(t) {
         if f == atoms::SLASH {
@@ -43,7 +43,7 @@ fn set_ctx(m: &mut Machine, c: Cell) {
 }
 
 /// The robot argument: a model of world `w`.
-fn robot(m: &Machine, w: &World, c: Cell) -> PResult<usize> {
+pub(crate) fn robot(m: &Machine, w: &World, c: Cell) -> PResult<usize> {
     match terms::target(m, w, c)? {
         Target::Model(k) => Ok(k),
         _ => Err(PrologError::type_err("model", m.deref(c))),
@@ -66,7 +66,7 @@ fn args_of(m: &Machine, c: Cell, name: &str, n: u32, what: &str) -> PResult<Vec<
 }
 
 /// `[arm(Name, BaseLink, ToolFrame), ...]` as chains of model `robot`.
-fn arms(m: &mut Machine, w: &World, robot: usize, c: Cell) -> PResult<Vec<Arm>> {
+pub(crate) fn arms(m: &mut Machine, w: &World, robot: usize, c: Cell) -> PResult<Vec<Arm>> {
     let def = w.models[robot].def.clone();
     let mut out = Vec::new();
     for it in list_items(&m.heap, c)? {
@@ -95,7 +95,7 @@ fn chain_error(m: &mut Machine, e: ChainError, spec: Cell) -> PrologError {
 }
 
 /// `[g(Name, GraspPose, PreGraspOffset), ...]`.
-fn grasps(m: &Machine, c: Cell) -> PResult<Vec<Grasp>> {
+pub(crate) fn grasps(m: &Machine, c: Cell) -> PResult<Vec<Grasp>> {
     let mut out = Vec::new();
     for it in list_items(&m.heap, c)? {
         let a = args_of(m, it, "g", 3, "grasp")?;
@@ -148,7 +148,7 @@ fn reach_objects(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
 }
 
 /// The object index of a bound object argument.
-fn object(m: &Machine, w: &World, c: Cell) -> PResult<Option<usize>> {
+pub(crate) fn object(m: &Machine, w: &World, c: Cell) -> PResult<Option<usize>> {
     Ok(match terms::target(m, w, c)? {
         Target::Object(i) => Some(i),
         _ => None,
