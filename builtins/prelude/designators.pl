@@ -21,8 +21,9 @@
 %   - where the robot stands: to(reach) and/or to(see) with obj(Obj) (or
 %     for(Obj)), optionally reachable_for(Robot) or visible_for(Robot) to
 %     name the robot (default: the robot of the KB's robot_arm/4, else
-%     pr2) and location(L) (a pose or a location designator) to stand for
-%     Obj as it will be at L (a put-down): Solution is a base pose.
+%     pr2) and location(L) (a pose, or a location designator: its first
+%     solution) to stand for Obj as it will be at L (a put-down): Solution
+%     is a base pose.
 % Gives up after max_location_samples candidates or 30 rejections in a
 % row. Errors (naming resolve/2): an unbound designator or property
 % list is an instantiation error; a term that is no designator
@@ -59,9 +60,18 @@ resolve(D, S) :-
     ),
     '$desig_props'(Ps, D),
     (   '$desig_kind_'(Ps, K0)
-    ->  K = K0
+    ->  '$desig_where'(K0, K)
     ;   throw(error(domain_error(location_designator, D), resolve/2))
     ).
+
+% A location(L) given as a designator is resolved once, first: the robot
+% stands for the object as it will be at L's first solution (enumerating
+% the pairs of both would be a product, and not what a plan asks).
+'$desig_where'(stand(R, O, Ps, at(L)), K) :-
+    !,
+    once('$desig_pose'(L, P)),
+    K = stand(R, O, Ps, at(P)).
+'$desig_where'(K, K).
 
 '$desig_props'(Ps, _) :-
     var(Ps),
@@ -148,8 +158,7 @@ resolve(D, S) :-
     poses_on(S, O, P).
 '$desig_candidate'(stand(R, O, [P1|_], here), B) :-
     '$desig_stand_sampler'(P1, R, O, B).
-'$desig_candidate'(stand(R, O, Ps, at(L)), B) :-
-    '$desig_pose'(L, Pose),
+'$desig_candidate'(stand(R, O, Ps, at(Pose)), B) :-
     current_world(W0),
     world_copy(W0, W1),
     with_world(W1, ( '$desig_put'(O, Pose),
@@ -190,9 +199,8 @@ resolve(D, S) :-
     ->  Tests = Ps
     ;   Ps = [_|Tests]
     ),
-    \+ \+ ( (   Where = at(L)
-            ->  '$desig_pose'(L, Pose),
-                '$desig_put'(O, Pose)
+    \+ \+ ( (   Where = at(Pose)
+            ->  '$desig_put'(O, Pose)
             ;   true
             ),
             assert_pose(R, B),

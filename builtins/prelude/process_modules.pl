@@ -83,7 +83,9 @@ set_projection_flag(N, V) :-
 %     Link)); to(lift), obj(O): the held O goes up lift_height; to(put_down),
 %     obj(O), at(L): the tool moves so that the held O is at L's position
 %     (its orientation as carried), O is detached and set there
-%     (robot_state_changed, object_detached(O, Link)); to(open), obj(Part)
+%     (robot_state_changed, object_detached(O, Link)), and the gripper
+%     backs off 0.1 m along its approach, else up (robot_state_changed;
+%     two key points); to(open), obj(Part)
 %     [, distance(D)] and to(close), obj(Part): the joint that moves Part
 %     goes to its upper limit (or by D) or its lower limit
 %     (object_articulation_event(Part, Change)). Time: keypoint_time per
@@ -102,8 +104,11 @@ set_projection_flag(N, V) :-
 % perform/1): an unbound designator or property instantiation_error;
 % a term that is no designator type_error(action_designator, D); an
 % unknown or missing action type, or a missing property,
-% domain_error(action_designator, D); to(put_down) or to(lift) of an
-% object no arm holds existence_error(object_in_hand, O).
+% domain_error(action_designator, D); a goal/1 or at/1 that is neither a
+% pose nor a(location, Props) type_error(location, L), a malformed pose
+% type_error(pose, P); to(put_down) or to(lift) of an object no arm holds
+% existence_error(object_in_hand, O); to(open) of a part that no joint
+% moves domain_error(articulated_part, P), of an object type_error(link, O).
 perform(D) :-
     '$pm_props'(D, Ps),
     '$pm_action'(Ps, D, Action),
@@ -176,7 +181,8 @@ perform(D) :-
     ;   true
     ).
 
-% A location: a pose (checked), or a location designator (resolved).
+% A location: a pose (checked), or a location designator (resolved, on
+% backtracking its next solution); anything else type_error(location, L).
 '$pm_pose'(L, _) :-
     var(L),
     !,
@@ -187,7 +193,9 @@ perform(D) :-
         ->  P = L
         ;   throw(error(type_error(pose, L), perform/1))
         )
-    ;   resolve(L, P)
+    ;   L = a(location, _)
+    ->  resolve(L, P)
+    ;   throw(error(type_error(location, L), perform/1))
     ).
 
 % The duration of an action: Nominal seconds times a seeded factor in
@@ -247,13 +255,27 @@ perform(D) :-
     object_pose(O, pose([X0, Y0, Z0], Q0)),
     DX is X - X0, DY is Y - Y0, DZ is Z - Z0,
     '$pm_move_tool'(R, Arms, Arm, [DX, DY, DZ], Js, perform/1),
-    '$pm_manipulation_time'(1, 1, T),
+    '$pm_manipulation_time'(2, 1, T),
     '$pm_act'(manipulation, D, T,
               ( '$pm_set_joints'(R, Js),
                 '$pm_emit'(robot_state_changed),
                 detach(O),
                 assert_pose(O, pose([X, Y, Z], Q0)),
-                '$pm_emit'(object_detached(O, Tool)) )).
+                '$pm_emit'(object_detached(O, Tool)),
+                '$pm_retreat'(R, Arms, Arm) )).
+
+% The put-down's second key point: the open gripper backs off along its
+% approach by the pre-grasp distance (0.1 m, kb/grasps.pl), else goes up
+% as far; where the arm can do neither it stays (the object is released
+% either way).
+'$pm_retreat'(R, Arms, Arm) :-
+    (   (   '$pm_move_tool'(R, Arms, Arm, tool([-0.1, 0.0, 0.0]), Js, perform/1)
+        ;   '$pm_move_tool'(R, Arms, Arm, [0.0, 0.0, 0.1], Js, perform/1)
+        )
+    ->  '$pm_set_joints'(R, Js),
+        '$pm_emit'(robot_state_changed)
+    ;   true
+    ).
 '$pm_run'(open, R, Ps, D) :-
     '$pm_articulate'(open, R, Ps, D).
 '$pm_run'(close, R, Ps, D) :-

@@ -123,7 +123,20 @@ pub fn held(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     })
 }
 
-/// A translation `[DX, DY, DZ]`.
+/// A translation: `[DX, DY, DZ]` in the world frame, or `tool([DX, DY,
+/// DZ])` in the tool frame (`tool([-0.1, 0, 0])` backs the gripper off
+/// along its approach); `true` when in the tool frame.
+fn translation(m: &Machine, c: Cell) -> PResult<(DVec3, bool)> {
+    let t = m.deref(c);
+    if let Some((f, 1, a)) = m.heap.functor_of(t) {
+        if f.name() == "tool" {
+            return Ok((vector(m, m.heap.cell(a))?, true));
+        }
+    }
+    Ok((vector(m, t)?, false))
+}
+
+/// A vector `[X, Y, Z]`.
 fn vector(m: &Machine, c: Cell) -> PResult<DVec3> {
     let items = list_items(&m.heap, c)?;
     if items.len() != 3 {
@@ -137,15 +150,16 @@ fn vector(m: &Machine, c: Cell) -> PResult<DVec3> {
 }
 
 /// `'$pm_move_tool'(+Robot, +Arms, +Arm, +Delta, -Joints, +Pred)`: the key
-/// point that moves arm Arm's tool frame by the world translation Delta,
-/// its orientation kept: the IK solution seeded from the arm's joints now
-/// (a lift raises the tool, a put-down lowers it onto the location).
-/// Fails when the arm cannot get there.
+/// point that moves arm Arm's tool frame by the translation Delta (world
+/// frame, or `tool(D)` in the tool frame), its orientation kept: the IK
+/// solution seeded from the arm's joints now (a lift raises the tool, a
+/// put-down lowers it onto the location, a retreat backs it off). Fails
+/// when the arm cannot get there.
 pub fn move_tool(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     set_ctx(m, args[5]);
     let cur = ws(m).current;
     let name = atom(m, args[2])?;
-    let delta = vector(m, args[3])?;
+    let (delta, in_tool) = translation(m, args[3])?;
     let found = with_world_ref(m, cur, |m, w| -> PResult<Option<Cell>> {
         let r = robot(m, w, args[0])?;
         let arms = arms(m, w, r, args[1])?;
@@ -156,7 +170,8 @@ pub fn move_tool(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
         let base = a.chain.base_pose(md);
         let q0 = a.chain.read(md);
         let now = a.chain.tip_pose(&base, &q0);
-        let target = Pose::new(now.t + delta, now.q);
+        let d = if in_tool { now.q * delta } else { delta };
+        let target = Pose::new(now.t + d, now.q);
         let rng = m.ext::<Rng>();
         let Some(q) =
             reach::solve_checked(&a.chain, &base, &target, &q0, &reach::ik_options(), rng)
