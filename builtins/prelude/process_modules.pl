@@ -8,12 +8,13 @@
 % events and the clock do nothing, so a REPL user can try actions.
 % Loaded after designators.pl, as library predicates.
 
-:- dynamic('$pm_flag'/2).
-
 %% projection_flag(?Name, ?Value)
-% The process modules' durations and distances, each a heuristic with
-% its reason (predicates.md leaves the numbers open; the paper's clock
-% only asks for "heuristics and random numbers"):
+% The process modules' durations and distances: the KB's
+% projection_setting(Name, Value) fact where it has one (the KB's
+% predicate, like robot_arm/4: not declared here, and shared by the
+% engines of project_all/3 since the program is), else the default. Each
+% default is a heuristic with its reason (predicates.md leaves the numbers
+% open; the paper's clock asks only for "heuristics and random numbers"):
 %   - base_speed (0.5 m/s): navigation time is linear in the distance
 %     driven; the PR2 base can do 1 m/s, its navigation stack drives at
 %     about half that in a kitchen.
@@ -24,8 +25,8 @@
 %     that projections of one plan differ).
 %   - keypoint_time (3.0 s): moving an arm to one key point; the paper
 %     quotes 30 s and more for planning and executing an arm trajectory
-%     on the robot, but our key points need no motion planning, and a
-%     PR2 arm moves between two poses in 2 to 4 s.
+%     on the robot, but key points need no motion planning, and a PR2 arm
+%     moves between two poses in 2 to 4 s.
 %   - gripper_time (1.0 s): closing or opening the gripper.
 %   - manipulation_noise (0.2): seeded factor in [0.8, 1.2] on every
 %     manipulation's time.
@@ -34,10 +35,19 @@
 %   - ptu_time (0.5 s): pointing the head (the PR2's pan-tilt unit turns
 %     at several rad/s; half a second covers a large turn and settling).
 %   - lift_height (0.10 m): how far to(lift) raises the held object.
+% A setting that is not a non-negative number (a speed: positive) is
+% domain_error(projection_setting, Name-Value), naming projection_flag/2.
 projection_flag(N, V) :-
-    (   '$pm_flag'(N, V0)
-    ->  V = V0
-    ;   '$pm_default_flag'(N, V)
+    '$pm_default_flag'(N, V0),
+    (   current_predicate(projection_setting/2),
+        projection_setting(N, V1)
+    ->  (   number(V1),
+            V1 >= 0,
+            \+ ( V1 =:= 0, memberchk(N, [base_speed, base_turn_speed]) )
+        ->  V = V1
+        ;   throw(error(domain_error(projection_setting, N-V1), projection_flag/2))
+        )
+    ;   V = V0
     ).
 
 '$pm_default_flag'(base_speed, 0.5).
@@ -49,27 +59,6 @@ projection_flag(N, V) :-
 '$pm_default_flag'(perception_time, 1.0).
 '$pm_default_flag'(ptu_time, 0.5).
 '$pm_default_flag'(lift_height, 0.1).
-
-%% set_projection_flag(+Name, +Value)
-% Set one of projection_flag/2's values (a non-negative number; the
-% speeds positive). Kept in the shared program, so that the engines of
-% project_all/3 see it. Unknown Name: domain_error(projection_flag, Name).
-set_projection_flag(N, V) :-
-    (   var(N)
-    ->  throw(error(instantiation_error, set_projection_flag/2))
-    ;   \+ '$pm_default_flag'(N, _)
-    ->  throw(error(domain_error(projection_flag, N), set_projection_flag/2))
-    ;   var(V)
-    ->  throw(error(instantiation_error, set_projection_flag/2))
-    ;   \+ number(V)
-    ->  throw(error(type_error(number, V), set_projection_flag/2))
-    ;   V < 0
-    ->  throw(error(domain_error(non_negative_number, V), set_projection_flag/2))
-    ;   V =:= 0, memberchk(N, [base_speed, base_turn_speed])
-    ->  throw(error(domain_error(positive_number, V), set_projection_flag/2))
-    ;   retractall('$pm_flag'(N, _)),
-        assertz('$pm_flag'(N, V))
-    ).
 
 %% perform(+ActionDesignator)
 % Execute an action designator an(action, Props) (or a(action, Props))

@@ -4,7 +4,9 @@
 % the world: the base pose after navigation, the head after look_at, the
 % cup attached and carried after a grasp and a lift, the cup released at
 % the put-down location, the drawer's and the door's joints after open and
-% close; every change is undone on backtracking. Then the errors.
+% close; every change is undone on backtracking. Then the KB's projection settings
+% and the errors.
+:- dynamic(projection_setting/2).
 :- consult('../../kb/kitchen.pl').
 :- consult('../../kb/grasps.pl').
 % The CPU ray caster, exact on every machine (predicates.md, rendering).
