@@ -31,9 +31,11 @@ pub mod kinematics;
 pub mod physics;
 pub mod pose;
 pub mod predicates;
+pub mod projection;
 pub mod reaching;
 pub mod seeing;
 pub mod terms;
+pub mod timeline;
 pub mod world;
 
 use envision_interpreter::library::load::{self, LoadState};
@@ -71,6 +73,10 @@ pub const PRELUDE: &[(&str, &str)] = &[
         "builtins/prelude/reaching.pl",
         include_str!("../prelude/reaching.pl"),
     ),
+    (
+        "builtins/prelude/timeline.pl",
+        include_str!("../prelude/timeline.pl"),
+    ),
 ];
 
 /// Register every predicate of this crate.
@@ -79,6 +85,8 @@ pub fn register(db: &Database) {
     db.register(predicates::WORLD_PREDICATES);
     db.register(seeing::predicates::SEEING_PREDICATES);
     db.register(reaching::predicates::REACHING_PREDICATES);
+    db.register(timeline::predicates::TIMELINE_PREDICATES);
+    db.register(projection::PROJECTION_PREDICATES);
 }
 
 /// Consult [`PRELUDE`] as library predicates (call after the interpreter's
