@@ -48,7 +48,10 @@ flaw_weight(execution_time, 0.1).
 %       camera, the object O1 that a perceive task is to perceive (the paper's
 %       definition; it does not need the perception to fail);
 %     - object_blocking, [object(O), blockers(Bs)]: while a task achieved
-%       object_in_hand(O), the robot's reaching configurations for O ran into Bs;
+%       object_in_hand(O), the robot's reaching configurations for O ran into the
+%       objects Bs (blocking/4's blockers that are objects: a link of the kitchen,
+%       like the counter's carcass under the worktop that some grasp of a cup on the
+%       counter reaches past, is the map, not something a plan put in the way);
 %     - task_failed, [task(T), goal(G)]: a top-level task failed;
 %     - driving_distance, [metres(D)]: the base drove D metres in all (straight lines
 %       between the poses where navigations ended);
@@ -71,7 +74,8 @@ flaw(object_blocking, Severity, [object(O), blockers(Blockers)]) :-
     task_goal(Task, achieve(object_in_hand(O))),
     task_start(Task, Ts),
     task_end(Task, Te),
-    holds(blocking(_W, R, O, Blockers), during(Ts, Te)),
+    holds(blocking(_W, R, O, All), during(Ts, Te)),
+    include(atom, All, Blockers),
     Blockers \== [].
 flaw(task_failed, Severity, [task(Task), goal(Goal)]) :-
     flaw_weight(task_failed, Severity),

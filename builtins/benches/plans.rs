@@ -65,9 +65,7 @@ fn benches(c: &mut Criterion) {
         })
     });
     c.bench_function("assert_pose, navigated first (baseline for grasp)", |b| {
-        b.iter(|| {
-            black_box(holds(&mut m, "nb_getval(stand, P), assert_pose(pr2, P)").unwrap())
-        })
+        b.iter(|| black_box(holds(&mut m, "nb_getval(stand, P), assert_pose(pr2, P)").unwrap()))
     });
 }
 

@@ -33,9 +33,11 @@ pub mod physics;
 pub mod pose;
 pub mod predicates;
 pub mod process_modules;
+pub mod projection;
 pub mod reaching;
 pub mod seeing;
 pub mod terms;
+pub mod timeline;
 pub mod world;
 
 use envision_interpreter::library::load::{self, LoadState};
@@ -74,6 +76,10 @@ pub const PRELUDE: &[(&str, &str)] = &[
         include_str!("../prelude/reaching.pl"),
     ),
     (
+        "builtins/prelude/timeline.pl",
+        include_str!("../prelude/timeline.pl"),
+    ),
+    (
         "builtins/prelude/designators.pl",
         include_str!("../prelude/designators.pl"),
     ),
@@ -93,6 +99,8 @@ pub fn register(db: &Database) {
     db.register(predicates::WORLD_PREDICATES);
     db.register(seeing::predicates::SEEING_PREDICATES);
     db.register(reaching::predicates::REACHING_PREDICATES);
+    db.register(timeline::predicates::TIMELINE_PREDICATES);
+    db.register(projection::PROJECTION_PREDICATES);
     db.register(process_modules::PROCESS_MODULE_PREDICATES);
     db.register(designators::DESIGNATOR_PREDICATES);
 }
