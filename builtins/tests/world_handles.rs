@@ -302,3 +302,83 @@ fn kept_handles_live_until_world_free() {
          catch(world_free(foo), error(type_error(world, foo), world_free/1), true)",
     );
 }
+
+/// The plan of the timeline goldens: a cup moved in three steps, each an
+/// event and 1.5 s of projection time.
+const PLAN: &str = "
+step(X) :-
+    with_task(move(cup, X),
+              ( assert_pose(cup, pose([X, 0.1, 0.8005], [0, 0, 0, 1])),
+                '$emit_event'(object_moved(cup, X)),
+                '$advance_clock'(1.5) )).
+plan :- with_task(slide(cup), ( step(0.1), step(0.2), step(0.3) )).
+";
+
+fn with_plan() -> Machine {
+    let mut m = scene();
+    envision_interpreter::library::load::load_text(&mut m, PLAN, "plan.pl").expect("plan loads");
+    m
+}
+
+fn timelines(m: &mut Machine) -> envision_builtins::handles::TableStats {
+    m.ext::<envision_builtins::timeline::TimelineState>()
+        .table
+        .stats()
+}
+
+#[test]
+fn failure_driven_projections_keep_timelines_and_worlds_bounded() {
+    let mut m = with_plan();
+    let g = "( between(1, N, _), project(plan, TL), \
+               holds(loc(cup, pose([X|_], _)), at(2.0), TL), abs(X - 0.1) < 1e-9, \
+               holds(loc(cup, _), during(0, 4), TL), fail ; true )";
+    assert_holds(&mut m, &g.replace('N', "300"));
+    let after_short = peak_rss_kb();
+    assert_holds(&mut m, &g.replace('N', "3000"));
+    let after_long = peak_rss_kb();
+    let t = timelines(&mut m);
+    assert_eq!(t.live, 0, "{t:?}");
+    assert_eq!(t.created, 3300);
+    assert_eq!(live(&mut m), 1);
+    if let (Some(a), Some(b)) = (after_short, after_long) {
+        assert!(b <= a + 4096, "peak RSS grew from {a} kB to {b} kB");
+    }
+    // project_all/3's timelines are owned by the trail at its call.
+    assert_holds(
+        &mut m,
+        "( between(1, 20, _), project_all(plan, 4, [threads(2)], TLs), length(TLs, 4), fail ; true )",
+    );
+    assert_eq!(timelines(&mut m).live, 0);
+    assert_eq!(live(&mut m), 1);
+}
+
+#[test]
+fn timeline_handles_escape_like_world_handles() {
+    let mut m = with_plan();
+    // In a findall answer: valid after the findall, with their snapshots.
+    assert_holds(
+        &mut m,
+        "findall(TL, (between(1, 3, _), project(plan, TL)), TLs), length(TLs, 3), \
+         forall(member(TL, TLs), (timeline_events(TL, Es), length(Es, 4), \
+                                  holds(loc(cup, pose([X|_], _)), at(4.5), TL), abs(X - 0.3) < 1e-9))",
+    );
+    assert_eq!(timelines(&mut m).live, 0, "reclaimed with the query");
+    // Reclaimed: an existence error, never another timeline.
+    assert_holds(
+        &mut m,
+        "( project(plan, '$timeline'(N)), nb_setval(tl_number, N), fail ; true ), \
+         nb_getval(tl_number, N), project(plan, _), \
+         catch(timeline_events('$timeline'(N), _), error(existence_error(timeline, '$timeline'(N)), _), true)",
+    );
+    // Asserted: kept across queries until timeline_free/1.
+    assert_holds(
+        &mut m,
+        "( project(plan, TL), assertz(kept_tl(TL)), fail ; true )",
+    );
+    assert_eq!(timelines(&mut m).live, 1);
+    assert_holds(
+        &mut m,
+        "kept_tl(TL), timeline_events(TL, Es), length(Es, 4), timeline_free(TL)",
+    );
+    assert_eq!(timelines(&mut m).live, 0);
+}
