@@ -667,7 +667,7 @@ fn world_copy(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
 fn simulate(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     let w = terms::world(m, args[0])?;
     let secs = terms::non_negative(m, args[1])?;
-    let moved = physics::run(&ws(m).worlds[w], secs, None);
+    let moved = physics::run(&ws(m).worlds[w], secs, None, None).unwrap_or_default();
     let world = &mut ws(m).worlds[w];
     let mut undo = Vec::with_capacity(moved.len());
     for (i, before, after) in moved {

@@ -8,12 +8,24 @@
 //! fixed colliders. Only fixed bodies near the dynamic ones are inserted:
 //! within `stable_time` nothing can fall further than `g t^2 / 2`. Gravity
 //! is -z (rapier's default is -y).
+//!
+//! A dynamic primitive simulates with a margin: its box or cylinder is
+//! rounded by [`margin`] (same outer size, edges rounded), so that an object
+//! set exactly on a face keeps its cores apart and rapier's contact comes
+//! from GJK's well-posed separated case (builtins/WORLD.md, "Stability").
+//! `stable` first asks [`resting`] whether the geometry alone proves the
+//! object stays, and simulates only when it cannot. Long runs poll the
+//! engine's interrupt flag (Ctrl-C) every [`POLL_STEPS`] steps.
 
 use crate::pose::Pose;
 use crate::world::shapes::Bbox;
 use crate::world::{BodyId, World};
 use rapier3d::glamx::Vec3;
+use rapier3d::parry::shape::SharedShape;
 use rapier3d::prelude::{ColliderBuilder, PhysicsWorld, RigidBodyBuilder, RigidBodyHandle};
+use std::sync::atomic::{AtomicBool, Ordering};
+
+pub mod resting;
 
 /// CRAM's stability bounds: an object that moves less than this in
 /// `stable_time` is stable.
@@ -64,18 +76,110 @@ pub fn cluster(w: &World, o: usize) -> Vec<usize> {
         .collect()
 }
 
+/// The longest run `simulate/2` accepts, in simulated seconds (an hour:
+/// 216,000 steps). Longer is a `domain_error`, not a run that never ends.
+pub const MAX_SIMULATE_SECONDS: f64 = 3600.0;
+/// The longest `stable_time` (a stability check of a minute of world time
+/// is already far beyond CRAM's half second).
+pub const MAX_STABLE_TIME: f64 = 60.0;
+/// Steps between two looks at the interrupt flag.
+pub const POLL_STEPS: usize = 64;
+
+/// A run stopped by the interrupt flag (Ctrl-C) before its end.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Interrupted;
+
+/// The flag a run polls: the engine's `interrupt` (set by Ctrl-C), or
+/// none (benches, internal callers).
+pub type Stop<'a> = Option<&'a AtomicBool>;
+
+fn stopped(stop: Stop) -> bool {
+    stop.is_some_and(|f| f.load(Ordering::Relaxed))
+}
+
+/// The rounding of a dynamic primitive's edges, metres: 1 mm, or a tenth
+/// of its smallest half extent when that is smaller.
+pub const MARGIN: f64 = 0.001;
+
+/// The margin of a shape of smallest half extent `half`.
+pub fn margin(half: f64) -> f64 {
+    MARGIN.min(0.1 * half)
+}
+
+/// The shape a dynamic part simulates with: a box or a cylinder with its
+/// edges rounded by [`margin`] inside the same outer size (parry's round
+/// shapes: a core shape and a border radius), anything else as it is.
+pub fn with_margin(s: &SharedShape) -> SharedShape {
+    if let Some(c) = s.as_cuboid() {
+        let h = c.half_extents;
+        let b = margin(h.min_element() as f64) as f32;
+        SharedShape::round_cuboid(h.x - b, h.y - b, h.z - b, b)
+    } else if let Some(c) = s.as_cylinder() {
+        let b = margin(c.half_height.min(c.radius) as f64) as f32;
+        SharedShape::round_cylinder(c.half_height - b, c.radius - b, b)
+    } else {
+        s.clone()
+    }
+}
+
+/// How far an inscribed polygon may stay inside a static cylinder's rim,
+/// metres.
+const RIM_SAGITTA: f64 = 0.0005;
+
+/// The shape a fixed part simulates with: a cylinder becomes a triangle
+/// mesh of an inscribed polygon's prism within [`RIM_SAGITTA`] of its rim
+/// (parry gives a cylinder's cap to contacts as an inscribed square, which
+/// drops the support near the rim of a round table), anything else is as
+/// it is.
+pub fn fixed_shape(s: &SharedShape) -> SharedShape {
+    let Some(c) = s.as_cylinder() else {
+        return s.clone();
+    };
+    let r = c.radius as f64;
+    let step = (1.0 - RIM_SAGITTA / r).clamp(-1.0, 1.0).acos();
+    let n = ((std::f64::consts::PI / step.max(1e-9)).ceil() as u32).clamp(16, 256);
+    let h = c.half_height;
+    // parry's cylinder axis is y; vertex 2k is on the bottom rim, 2k+1 on
+    // the top rim, 2n and 2n+1 the caps' centres.
+    let mut pts = Vec::with_capacity(2 * n as usize + 2);
+    for k in 0..n {
+        let a = std::f64::consts::TAU * k as f64 / n as f64;
+        let (x, z) = ((r * a.cos()) as f32, (r * a.sin()) as f32);
+        pts.push(Vec3::new(x, -h, z));
+        pts.push(Vec3::new(x, h, z));
+    }
+    pts.push(Vec3::new(0.0, -h, 0.0));
+    pts.push(Vec3::new(0.0, h, 0.0));
+    let mut tris = Vec::with_capacity(4 * n as usize);
+    for k in 0..n {
+        let j = (k + 1) % n;
+        let (b0, t0, b1, t1) = (2 * k, 2 * k + 1, 2 * j, 2 * j + 1);
+        tris.push([b0, t1, b1]);
+        tris.push([b0, t0, t1]);
+        tris.push([2 * n + 1, t1, t0]);
+        tris.push([2 * n, b0, b1]);
+    }
+    SharedShape::trimesh(pts, tris).unwrap_or_else(|_| s.clone())
+}
+
 /// Simulate `seconds` with the objects `moving` dynamic (every dynamic
-/// object when `None`); returns each moving object's pose before and after.
-pub fn run(w: &World, seconds: f64, moving: Option<&[usize]>) -> Vec<Moved> {
+/// object when `None`); returns each moving object's pose before and after,
+/// or [`Interrupted`] when `stop` was raised during the run.
+pub fn run(
+    w: &World,
+    seconds: f64,
+    moving: Option<&[usize]>,
+    stop: Stop,
+) -> Result<Vec<Moved>, Interrupted> {
     let moving: Vec<usize> = match moving {
         Some(m) => m.to_vec(),
         None => (0..w.objects.len()).filter(|&i| is_dynamic(w, i)).collect(),
     };
     if moving.is_empty() || seconds <= 0.0 {
-        return moving
+        return Ok(moving
             .iter()
             .map(|&i| (i, w.object_pose(i), w.object_pose(i)))
-            .collect();
+            .collect());
     }
     let mut pw = PhysicsWorld {
         gravity: Vec3::new(0.0, 0.0, -(G as f32)),
@@ -119,9 +223,9 @@ pub fn run(w: &World, seconds: f64, moving: Option<&[usize]>) -> Vec<Moved> {
         let n = g.parts.len().max(1) as f64;
         for p in &g.parts {
             let shape = if dynamic {
-                p.solid.clone()
+                with_margin(&p.solid)
             } else {
-                p.shape.clone()
+                fixed_shape(&p.shape)
             };
             let mut cb = ColliderBuilder::new(shape)
                 .position(p.local.to_f32())
@@ -139,16 +243,19 @@ pub fn run(w: &World, seconds: f64, moving: Option<&[usize]>) -> Vec<Moved> {
             }
         }
     }
-    for _ in 0..steps {
+    for k in 0..steps {
+        if k % POLL_STEPS == 0 && stopped(stop) {
+            return Err(Interrupted);
+        }
         pw.step();
     }
-    handles
+    Ok(handles
         .into_iter()
         .map(|(i, h)| {
             let after = Pose::from_f32(pw.bodies[h].position());
             (i, w.object_pose(i), after)
         })
-        .collect()
+        .collect())
 }
 
 /// Did it stay put (CRAM's 5 mm and 0.15 rad)?
@@ -157,27 +264,90 @@ pub fn stayed(before: &Pose, after: &Pose) -> bool {
 }
 
 /// Is object `o` stable: does a copy of the world simulated for `seconds`
-/// leave it where it is? Static and held objects are stable.
+/// leave it where it is? Static and held objects are stable. The clear
+/// cases are proved without simulating ([`resting::clearly_stable`]).
 pub fn stable(w: &World, o: usize, seconds: f64) -> bool {
-    if !is_dynamic(w, o) {
-        return true;
-    }
-    let c = cluster(w, o);
-    run(w, seconds, Some(&c))
-        .iter()
-        .find(|m| m.0 == o)
-        .is_none_or(|(_, b, a)| stayed(b, a))
+    stable_checked(w, o, seconds, None).unwrap_or(false)
 }
 
-/// The stable objects of the world, in object order (one simulation).
+/// [`stable`], polling `stop`.
+pub fn stable_checked(w: &World, o: usize, seconds: f64, stop: Stop) -> Result<bool, Interrupted> {
+    if !is_dynamic(w, o) || resting::clearly_stable(w, o, seconds) {
+        return Ok(true);
+    }
+    stable_by_simulation(w, o, seconds, stop)
+}
+
+/// [`stable`] decided by simulation alone, never by the proof: what the
+/// proof is checked against.
+pub fn stable_by_simulation(
+    w: &World,
+    o: usize,
+    seconds: f64,
+    stop: Stop,
+) -> Result<bool, Interrupted> {
+    if !is_dynamic(w, o) {
+        return Ok(true);
+    }
+    let c = cluster(w, o);
+    Ok(run(w, seconds, Some(&c), stop)?
+        .iter()
+        .find(|m| m.0 == o)
+        .is_none_or(|(_, b, a)| stayed(b, a)))
+}
+
+pub use resting::clearly_stable;
+
+/// The stable objects of the world, in object order: those proved stable,
+/// and of the others those that one simulation of them leaves in place.
 pub fn stable_objects(w: &World, seconds: f64) -> Vec<usize> {
-    let moved = run(w, seconds, None);
-    (0..w.objects.len())
+    stable_objects_checked(w, seconds, None).unwrap_or_default()
+}
+
+/// [`stable_objects`], polling `stop`.
+pub fn stable_objects_checked(
+    w: &World,
+    seconds: f64,
+    stop: Stop,
+) -> Result<Vec<usize>, Interrupted> {
+    // A proved object has no dynamic neighbour within the cluster's 2 cm:
+    // fixing it does not change the others' run.
+    let doubtful: Vec<usize> = (0..w.objects.len())
+        .filter(|&i| is_dynamic(w, i) && !resting::clearly_stable(w, i, seconds))
+        .collect();
+    stable_among(w, seconds, &doubtful, stop)
+}
+
+/// [`stable_objects`] decided by simulation alone (one run of every
+/// dynamic object).
+pub fn stable_objects_by_simulation(
+    w: &World,
+    seconds: f64,
+    stop: Stop,
+) -> Result<Vec<usize>, Interrupted> {
+    let all: Vec<usize> = (0..w.objects.len()).filter(|&i| is_dynamic(w, i)).collect();
+    stable_among(w, seconds, &all, stop)
+}
+
+/// Every object is stable except those of `moving` that one simulation of
+/// `moving` moves.
+fn stable_among(
+    w: &World,
+    seconds: f64,
+    moving: &[usize],
+    stop: Stop,
+) -> Result<Vec<usize>, Interrupted> {
+    let moved = if moving.is_empty() {
+        Vec::new()
+    } else {
+        run(w, seconds, Some(moving), stop)?
+    };
+    Ok((0..w.objects.len())
         .filter(|&i| match moved.iter().find(|m| m.0 == i) {
             Some((_, b, a)) => stayed(b, a),
             None => true,
         })
-        .collect()
+        .collect())
 }
 
 #[cfg(test)]
@@ -220,7 +390,7 @@ mod tests {
         assert_eq!(stable_objects(&w, 0.5), vec![0, 1]);
         assert_eq!(w.objects[2].pose, Pose::from_xyz(0.0, 0.0, 1.0));
         // The ball falls about g t^2 / 2 in 0.3 s.
-        let moved = run(&w, 0.3, Some(&[2]));
+        let moved = run(&w, 0.3, Some(&[2]), None).unwrap();
         let dz = moved[0].1.t.z - moved[0].2.t.z;
         assert!((dz - 0.5 * G * 0.09).abs() < 0.03, "{dz}");
     }
