@@ -90,14 +90,14 @@ flaw(driving_distance, Severity, [metres(D)]) :-
     path_length(Ps, 0.0, D0),
     D is round(D0 * 1000) / 1000,
     flaw_weight(driving_distance, W),
-    Severity is W * D.
+    Severity is round(W * D * 1000) / 1000.
 flaw(execution_time, Severity, [seconds(S)]) :-
     findall(T, occurs(_, T), Ts),
     max_list(Ts, S0),
     S0 > 0,
     S is round(S0 * 1000) / 1000,
     flaw_weight(execution_time, W),
-    Severity is W * S.
+    Severity is round(W * S * 1000) / 1000.
 
 %   path_length(+Poses, +Acc, -Metres): the length of the polyline through the poses'
 %   horizontal positions.
