@@ -45,8 +45,11 @@ flaw_weight(execution_time, 0.1).
 %
 %     - object_occluded, [object(O1), occluder(O2), time(T)]: O2 was put down by a
 %       task that succeeded and ended at T, and at T it occludes, from the robot's
-%       camera, the object O1 that a perceive task is to perceive (the paper's
-%       definition; it does not need the perception to fail);
+%       camera, the object O1 that a perceive task started at T or later is to
+%       perceive (the paper's definition, with its "an object that is to be
+%       perceived later" written out, so that no render is spent on perceptions
+%       that were over before the put-down; it does not need the perception to
+%       fail);
 %     - object_blocking, [object(O), blockers(Bs)]: while a task achieved
 %       object_in_hand(O), the robot's reaching configurations for O ran into the
 %       objects Bs (blocking/4's blockers that are objects: a link of the kitchen,
@@ -60,12 +63,15 @@ flaw_weight(execution_time, 0.1).
 flaw(object_occluded, Severity, [object(O1), occluder(O2), time(T)]) :-
     flaw_weight(object_occluded, Severity),
     flaw_robot(R),
-    task(Task1),
     task(Task2),
-    task_goal(Task1, perceive(O1)),
     task_goal(Task2, achieve(object_placed_at(O2, _Location))),
     task_status(Task2, succeeded),
     task_end(Task2, T),
+    task(Task1),
+    task_goal(Task1, perceive(O1)),
+    O1 \== O2,
+    task_start(Task1, T1),
+    T1 >= T,
     holds(occluding(_W, R, O1, O2), at(T)).
 flaw(object_blocking, Severity, [object(O), blockers(Blockers)]) :-
     flaw_weight(object_blocking, Severity),

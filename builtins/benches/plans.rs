@@ -6,7 +6,8 @@
 //!
 //! Each iteration runs one toplevel-like query, whose backtrackable world
 //! changes are undone when it ends, so every iteration starts from the
-//! same scene.
+//! same scene. The scenario is projected with a new seed each iteration
+//! (seeds 1, 2, ...: the mean over the plan's variations).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use envision_builtins::embed::{engine, holds};
@@ -62,6 +63,38 @@ fn benches(c: &mut Criterion) {
                 )
                 .unwrap(),
             )
+        })
+    });
+    // Projected: ten navigations in one projection, less an empty one,
+    // is ten projected actions (each emits three events with a snapshot of
+    // the world and advances the clock).
+    run(
+        &mut m,
+        "nb_getval(stand, P), object_pose(pr2, P0), \
+         assertz(bench_nav10 :- forall(between(1, 5, _), \
+             (perform(an(action, [type(navigation), goal(P)])), \
+              perform(an(action, [type(navigation), goal(P0)])))))",
+    );
+    c.bench_function("project(true) (baseline)", |b| {
+        b.iter(|| black_box(holds(&mut m, "project(true, [seed(1)], _)").unwrap()))
+    });
+    c.bench_function("project 10 navigations (10 projected actions)", |b| {
+        b.iter(|| black_box(holds(&mut m, "project(bench_nav10, [seed(1)], _)").unwrap()))
+    });
+    let mut k = 0u64;
+    c.bench_function("project(scenario_plan), seed k", |b| {
+        b.iter(|| {
+            k += 1;
+            let g = format!("project(scenario_plan, [seed({k})], _)");
+            black_box(holds(&mut m, &g).unwrap())
+        })
+    });
+    let mut k = 0u64;
+    c.bench_function("project(scenario_plan) and flaws/2, seed k", |b| {
+        b.iter(|| {
+            k += 1;
+            let g = format!("project(scenario_plan, [seed({k})], TL), flaws(TL, _)");
+            black_box(holds(&mut m, &g).unwrap())
         })
     });
     c.bench_function("assert_pose, navigated first (baseline for grasp)", |b| {

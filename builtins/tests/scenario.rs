@@ -51,7 +51,10 @@ fn best_of_twenty_has_no_occlusion_or_blocking_and_drives_less_than_the_mean() {
     assert_eq!(v[0], 20.0);
     assert_eq!(v[3], 1.0, "the best projection has no critical flaw");
     assert!(v[2] < v[1], "best drives {} m, mean {} m", v[2], v[1]);
-    assert_eq!(v[4], 1.0, "resolve/2 gives the best timeline's solution first");
+    assert_eq!(
+        v[4], 1.0,
+        "resolve/2 gives the best timeline's solution first"
+    );
 }
 
 #[test]
@@ -60,6 +63,8 @@ fn cup_in_front_of_the_plate_is_a_flaw() {
     let g = "cup_in_front_of_plate(L), project(scenario_plan(L), [seed(1)], TL), flaws(TL, Fs), \
              findall(F, (member(flaw(F, _, _), Fs), memberchk(F, [object_occluded, object_blocking])), Xs), \
              length(Xs, N)";
-    let got = query(&mut m, g, &["N"]).expect("no error").expect("succeeds");
+    let got = query(&mut m, g, &["N"])
+        .expect("no error")
+        .expect("succeeds");
     assert!(got[0].expect("number") >= 1.0);
 }
