@@ -234,11 +234,30 @@ fn a_handle_in_a_findall_answer_stays_valid_until_the_findall_is_undone() {
         "( findall(W, (between(1, 50, _), world_copy(_, W)), Ws), length(Ws, 50), \
            world_statistics([live(51)|_]), fail ; true ), world_statistics([live(1)|_])",
     );
-    // An exception inside the findall drops its bag.
+    // An exception inside the findall abandons its bag: the next findall
+    // (or the end of the query) drops it, and the copies it carried go.
     assert_holds(
         &mut m,
-        "catch(findall(W, (between(1, 5, I), world_copy(_, W), I >= 5, throw(stop)), _), stop, true), \
-         world_statistics([live(1)|_])",
+        "catch(findall(W, (between(1, 5, I), world_copy(_, W), (I >= 5 -> throw(stop) ; true)), _), \
+               stop, true), \
+         world_statistics([live(5)|_]), findall(_, true, _), world_statistics([live(1)|_])",
+    );
+    assert_holds(
+        &mut m,
+        "( between(1, 1000, _), \
+           catch(findall(W, (between(1, 3, I), world_copy(_, W), (I >= 3 -> throw(stop) ; true)), _), \
+                 stop, true), fail ; true ), \
+         findall(_, true, _), world_statistics([live(1)|_])",
+    );
+    assert_holds(
+        &mut m,
+        "catch(findall(W, (between(1, 3, I), world_copy(_, W), (I >= 3 -> throw(stop) ; true)), _), \
+               stop, true)",
+    );
+    assert_eq!(
+        live(&mut m),
+        1,
+        "the end of the query drops an abandoned bag"
     );
 }
 

@@ -7,8 +7,8 @@ use crate::machine::copy;
 use crate::machine::database::{Builtin, NativeFn::Det};
 use crate::machine::error::{PResult, PrologError};
 use crate::machine::handles::Escape;
-use crate::machine::Machine;
-use crate::term::{atoms, Cell, FlatTerm, Store};
+use crate::machine::{Bag, Machine};
+use crate::term::{atoms, Cell, Store};
 
 /// `call(Goal, Extra...)`: add the extra arguments and meta-call.
 fn call_n(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
@@ -84,8 +84,32 @@ fn halt1(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     }
 }
 
+/// Drop the bags above `keep` (abandoned by exceptions), telling the
+/// owners of the handles they carried.
+fn drop_bags(m: &mut Machine, keep: usize) {
+    if keep >= m.bags.len() {
+        return;
+    }
+    let dropped: Vec<Bag> = m.bags.drain(keep..).collect();
+    for t in dropped.iter().flat_map(|b| b.answers.iter()) {
+        m.handles_escape(t, Escape::Dropped);
+    }
+}
+
 fn findall_start(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
-    m.bags.push(Vec::new());
+    // A bag whose findall's choicepoint is gone without a collect was
+    // abandoned by an exception: the live bags are below it.
+    let h = m.cp_height();
+    let keep = m
+        .bags
+        .iter()
+        .position(|b| b.cp_height >= h)
+        .unwrap_or(m.bags.len());
+    drop_bags(m, keep);
+    m.bags.push(Bag {
+        answers: Vec::new(),
+        cp_height: h,
+    });
     let id = Cell::Int(m.bags.len() as i64 - 1);
     Ok(m.unify(args[0], id))
 }
@@ -97,7 +121,7 @@ fn findall_add(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     let t = copy::flat_of(&m.heap, args[1]);
     m.handles_escape(&t, Escape::Carried);
     match m.bags.get_mut(id as usize) {
-        Some(b) => b.push(t),
+        Some(b) => b.answers.push(t),
         None => return Err(PrologError::existence_err("findall_bag", args[0])),
     }
     Ok(false)
@@ -110,8 +134,10 @@ fn findall_collect(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
         return Err(PrologError::Instantiation);
     };
     let id = id as usize;
+    // Bags above this one were abandoned inside its goal.
+    drop_bags(m, id + 1);
     let bag = if id < m.bags.len() {
-        let b = std::mem::take(&mut m.bags[id]);
+        let b = std::mem::take(&mut m.bags[id].answers);
         m.bags.truncate(id);
         b
     } else {
@@ -131,11 +157,7 @@ fn findall_collect(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
 /// `'$findall_drop'(Id)`: forget a bag (after an exception).
 fn findall_drop(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     if let Cell::Int(id) = m.deref(args[0]) {
-        let id = (id.max(0) as usize).min(m.bags.len());
-        let dropped: Vec<Vec<FlatTerm>> = m.bags.drain(id..).collect();
-        for t in dropped.iter().flatten() {
-            m.handles_escape(t, Escape::Dropped);
-        }
+        drop_bags(m, id.max(0) as usize);
     }
     Ok(true)
 }

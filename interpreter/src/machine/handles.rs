@@ -78,3 +78,79 @@ impl Machine {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    //! The hook is told of every escape, balanced for the carried ones.
+
+    use super::Escape;
+    use crate::library;
+    use crate::machine::database::Database;
+    use crate::machine::Machine;
+    use crate::term::Atom;
+    use std::sync::Arc;
+
+    /// What the hook saw, in order (kept in the engine, not globally).
+    #[derive(Default)]
+    struct Seen(Vec<(i64, Escape)>);
+
+    fn record(m: &mut Machine, id: i64, how: Escape) {
+        m.ext::<Seen>().0.push((id, how));
+    }
+
+    fn seen_after(goal: &str) -> Vec<(i64, Escape)> {
+        let db = Arc::new(Database::new());
+        library::register_all(&db);
+        db.register_handle_kind(Atom::new("$thing"), record);
+        let mut m = Machine::new(db);
+        library::load::load_prelude(&mut m).expect("prelude loads");
+        let text = format!(":- {goal}.\n");
+        library::load::load_text(&mut m, &text, "test").expect("goal runs");
+        std::mem::take(&mut m.ext::<Seen>().0)
+    }
+
+    #[test]
+    fn findall_carries_then_returns() {
+        let s = seen_after("findall(X, member(X, ['$thing'(1), other(2), '$thing'(3)]), _)");
+        assert_eq!(
+            s,
+            vec![
+                (1, Escape::Carried),
+                (3, Escape::Carried),
+                (1, Escape::Returned),
+                (3, Escape::Returned)
+            ]
+        );
+    }
+
+    #[test]
+    fn a_caught_ball_carries_then_returns_and_an_abandoned_bag_drops() {
+        let s = seen_after("catch(throw(got('$thing'(7))), got(_), true)");
+        assert_eq!(s, vec![(7, Escape::Carried), (7, Escape::Returned)]);
+        let s = seen_after(
+            "catch(findall(X, (member(X, ['$thing'(4), '$thing'(5)]), (X = '$thing'(5) -> throw(stop) ; true)), _), stop, true), \
+             findall(_, true, _)",
+        );
+        assert_eq!(
+            s,
+            vec![
+                // The abandoned bag is dropped by the next findall (or
+                // the end of the query); 5 was never added.
+                (4, Escape::Carried),
+                (4, Escape::Dropped),
+            ]
+        );
+    }
+
+    #[test]
+    fn assert_and_nb_setval_keep() {
+        let s = seen_after("assertz(saved('$thing'(9))), nb_setval(k, f('$thing'(10)))");
+        assert_eq!(s, vec![(9, Escape::Kept), (10, Escape::Kept)]);
+    }
+
+    #[test]
+    fn nothing_is_scanned_for_unregistered_functors() {
+        let s = seen_after("findall(X, member(X, ['$other'(1)]), _), assertz(k('$thing'))");
+        assert!(s.is_empty(), "{s:?}");
+    }
+}

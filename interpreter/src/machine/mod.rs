@@ -140,6 +140,16 @@ pub(crate) fn is_unset(c: Cell) -> bool {
     matches!(c, Cell::Fun(_, u32::MAX))
 }
 
+/// The answers a `findall/3` has collected so far.
+pub struct Bag {
+    /// Copies of the template, in order.
+    pub answers: Vec<FlatTerm>,
+    /// The choicepoint height when the findall started. While it runs, its
+    /// own choicepoint sits above this height; once the height is back at
+    /// or below it without a collect, an exception abandoned the bag.
+    pub cp_height: usize,
+}
+
 /// One Prolog engine: the stacks of one running query over a shared program.
 pub struct Machine {
     /// The terms.
@@ -174,7 +184,7 @@ pub struct Machine {
     /// Backtrackable global variables (`b_setval/2`).
     pub bglobals: FxHashMap<Atom, Cell>,
     /// Answer lists being collected by `findall/3`.
-    pub bags: Vec<Vec<FlatTerm>>,
+    pub bags: Vec<Bag>,
     /// Engine-local state of libraries (streams, the world of the builtins
     /// crate, the random generator), keyed by type.
     pub ext: FxHashMap<std::any::TypeId, Box<dyn Any>>,
@@ -1396,7 +1406,13 @@ impl Machine {
             self.heap.bigs.clear();
             self.heap.strs.clear();
             self.hb = 0;
-            self.bags.clear();
+            // Bags an exception abandoned: their carried handles are
+            // dropped (the trail above has been undone already).
+            for b in std::mem::take(&mut self.bags) {
+                for t in &b.answers {
+                    self.handles_escape(t, handles::Escape::Dropped);
+                }
+            }
             self.cont = Cont::DONE;
             self.next = Cont::DONE;
         }
