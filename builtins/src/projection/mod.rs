@@ -179,11 +179,7 @@ fn project_all(m: &mut Machine, args: &[Cell], opts: Option<Cell>) -> PResult<bo
         .clamp(1, n.max(1));
     let ws = {
         let st = m.ext::<WorldState>();
-        WorldState {
-            worlds: vec![st.current_world().clone()],
-            current: 0,
-            flags: st.flags.clone(),
-        }
+        WorldState::holding(st.current_world().clone(), st.flags.clone())
     };
     let start = Start {
         plan: copy::flat_of(&m.heap, plan),

@@ -144,11 +144,7 @@ fn run_branch(
             return;
         }
     };
-    *m.ext::<WorldState>() = WorldState {
-        worlds: vec![world],
-        current: 0,
-        flags: setup.flags,
-    };
+    *m.ext::<WorldState>() = WorldState::holding(world, setup.flags);
     m.ext::<TimelineState>().preferred = setup.preferred;
     m.ext::<TimelineState>().running.push(Recording {
         timeline: setup.timeline,

@@ -76,11 +76,11 @@ fn implicit(m: &mut Machine) -> PResult<(usize, Shared)> {
 }
 
 /// Put a snapshot in the engine's world table so that `with_world/2` can
-/// make it current: the one place the timeline makes world handles.
+/// make it current: the one place the timeline makes world handles. The
+/// handle is owned by the trail like a `world_copy/2` result, so
+/// backtracking out of `holds` reclaims it.
 fn register_world(m: &mut Machine, w: World) -> usize {
-    let st = m.ext::<WorldState>();
-    st.worlds.push(w);
-    st.worlds.len() - 1
+    crate::world::snapshots::adopt(m, w)
 }
 
 /// The world handle of event `i` of `tl`, made on first use.
@@ -88,8 +88,10 @@ fn event_world(m: &mut Machine, tl: &Shared, i: usize) -> usize {
     let w = {
         let g = lock(tl);
         match g.events[i].handle {
-            Some(h) => return h,
-            None => g.events[i].world.clone(),
+            // A cached handle is good while backtracking has not
+            // reclaimed it.
+            Some(h) if m.ext::<WorldState>().worlds.contains(h) => return h,
+            _ => g.events[i].world.clone(),
         }
     };
     let h = register_world(m, w);

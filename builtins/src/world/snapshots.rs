@@ -76,6 +76,18 @@ impl Default for WorldState {
 }
 
 impl WorldState {
+    /// An engine's world state holding one world, current and kept for
+    /// the engine's life (what a projection engine starts from).
+    pub fn holding(world: World, flags: PhysicsFlags) -> WorldState {
+        let mut worlds = HandleTable::default();
+        let current = worlds.insert_kept(world);
+        WorldState {
+            worlds,
+            current,
+            flags,
+        }
+    }
+
     /// The current world.
     pub fn current_world(&self) -> &World {
         &self.worlds[self.current]
