@@ -97,6 +97,7 @@ pub const PRELUDE: &[(&str, &str)] = &[
 /// Register every predicate of this crate.
 pub fn register(db: &Database) {
     db.register_handle_kind(Atom::new("$world"), world::snapshots::world_escape);
+    db.register_handle_kind(Atom::new("$timeline"), timeline::timeline_escape);
     db.register(WORLD);
     db.register(predicates::WORLD_PREDICATES);
     db.register(seeing::predicates::SEEING_PREDICATES);

@@ -76,11 +76,11 @@ impl Default for WorldState {
 }
 
 impl WorldState {
-    /// An engine's world state holding one world, current and kept for
-    /// the engine's life (what a projection engine starts from).
-    pub fn holding(world: World, flags: PhysicsFlags) -> WorldState {
+    /// A state whose only world, `'$world'(0)` and current, is `w` (a
+    /// projection engine's).
+    pub fn starting_with(w: World, flags: PhysicsFlags) -> WorldState {
         let mut worlds = HandleTable::default();
-        let current = worlds.insert_kept(world);
+        let current = worlds.insert_kept(w);
         WorldState {
             worlds,
             current,
