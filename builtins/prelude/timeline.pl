@@ -108,40 +108,51 @@ with_timeline(TL, G) :-
     member(R, L).
 
 %% task(?Task)
+% As the next, over the implicit timeline (with_timeline/2).
 %% task(?Task, +TL)
 % Task is a task of the timeline's task tree ('$task'(N), in start order).
 task(T) :- '$implicit'(task/1, TL), task(T, TL).
 task(T, TL) :- '$task_record'(TL, task(T, _, _, _, _, _, _)).
 
 %% task_goal(?Task, ?Goal)
+% As the next, over the implicit timeline (with_timeline/2).
 %% task_goal(?Task, ?Goal, +TL)
+% Goal is the goal with_task/2 recorded for Task.
 task_goal(T, G) :- '$implicit'(task_goal/2, TL), task_goal(T, G, TL).
 task_goal(T, G, TL) :- '$task_record'(TL, task(T, G, _, _, _, _, _)).
 
 %% task_status(?Task, ?Status)
+% As the next, over the implicit timeline (with_timeline/2).
 %% task_status(?Task, ?Status, +TL)
 % Status is succeeded, failed or evaporated.
 task_status(T, S) :- '$implicit'(task_status/2, TL), task_status(T, S, TL).
 task_status(T, S, TL) :- '$task_record'(TL, task(T, _, _, _, _, S, _)).
 
 %% task_start(?Task, ?T)
+% As the next, over the implicit timeline (with_timeline/2).
 %% task_start(?Task, ?T, +TL)
+% Task started at projection time T.
 task_start(T, S) :- '$implicit'(task_start/2, TL), task_start(T, S, TL).
 task_start(T, S, TL) :- '$task_record'(TL, task(T, _, _, S, _, _, _)).
 
 %% task_end(?Task, ?T)
+% As the next, over the implicit timeline (with_timeline/2).
 %% task_end(?Task, ?T, +TL)
+% Task ended (succeeded, failed or evaporated) at projection time T.
 task_end(T, E) :- '$implicit'(task_end/2, TL), task_end(T, E, TL).
 task_end(T, E, TL) :- '$task_record'(TL, task(T, _, _, _, E, _, _)).
 
 %% subtask(?Parent, ?Child)
+% As the next, over the implicit timeline (with_timeline/2).
 %% subtask(?Parent, ?Child, +TL)
+% Child is a task started inside Parent (a par/1 branch's inside the par).
 subtask(P, C) :- '$implicit'(subtask/2, TL), subtask(P, C, TL).
 subtask(P, C, TL) :-
     '$task_record'(TL, task(C, _, P, _, _, _, _)),
     P \== none.
 
 %% task_error(?Task, ?Error)
+% As the next, over the implicit timeline (with_timeline/2).
 %% task_error(?Task, ?Error, +TL)
 % The error a failed task raised (tasks that failed without one have none).
 task_error(T, E) :- '$implicit'(task_error/2, TL), task_error(T, E, TL).

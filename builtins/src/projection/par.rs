@@ -30,8 +30,8 @@ use std::sync::mpsc::{channel, Receiver, Sender};
 enum Turn {
     /// Run on with this world until the next `advance_clock`.
     Run(World),
-    /// Stop: another branch failed.
-    Abort,
+    /// Stop: another branch failed at this time.
+    Abort(f64),
 }
 
 /// How a branch ended.
@@ -89,8 +89,8 @@ pub fn interleave(m: &mut Machine) -> PResult<()> {
     let turn = {
         let rec = m.ext::<TimelineState>().running.last_mut();
         match rec.and_then(|r| r.branch.as_mut()) {
-            Some(b) => b.turns.recv().unwrap_or(Turn::Abort),
-            None => Turn::Abort,
+            Some(b) => b.turns.recv().unwrap_or(Turn::Abort(clock)),
+            None => Turn::Abort(clock),
         }
     };
     match turn {
@@ -98,14 +98,14 @@ pub fn interleave(m: &mut Machine) -> PResult<()> {
             m.ext::<WorldState>().worlds[cur] = w;
             Ok(())
         }
-        Turn::Abort => {
-            if let Some(b) = m
-                .ext::<TimelineState>()
-                .running
-                .last_mut()
-                .and_then(|r| r.branch.as_mut())
-            {
-                b.aborted = true;
+        Turn::Abort(t) => {
+            // The branch is stopped at the time the other one failed: its
+            // open tasks evaporate then.
+            if let Some(r) = m.ext::<TimelineState>().running.last_mut() {
+                r.clock = r.clock.min(t);
+                if let Some(b) = r.branch.as_mut() {
+                    b.aborted = true;
+                }
             }
             Err(aborted_ball())
         }
@@ -247,7 +247,7 @@ pub fn par(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
         }
         drop(tx);
         let mut stand = vec![Stand::Waiting(clock); n];
-        let mut stopping = false;
+        let mut stopping: Option<f64> = None;
         loop {
             // The waiting branch with the smallest clock, ties by order.
             let next = (0..n)
@@ -257,8 +257,8 @@ pub fn par(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
                 })
                 .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
             let Some((_, i)) = next else { break };
-            let turn = if stopping {
-                Turn::Abort
+            let turn = if let Some(t) = stopping {
+                Turn::Abort(t)
             } else {
                 Turn::Run(world.take().unwrap_or_default())
             };
@@ -272,19 +272,22 @@ pub fn par(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
             match rx.recv() {
                 Ok((j, Report::Yield(t, w))) => {
                     stand[j] = Stand::Waiting(t);
-                    end_clock = end_clock.max(t);
-                    if !stopping {
+                    if stopping.is_none() {
+                        end_clock = end_clock.max(t);
                         world = Some(w);
                     }
                 }
                 Ok((j, Report::Done(t, w, o))) => {
                     stand[j] = Stand::Done;
-                    end_clock = end_clock.max(t);
-                    if !stopping {
+                    if stopping.is_none() {
                         world = Some(w);
-                    }
-                    if !matches!(o, Outcome::Proved(_)) {
-                        stopping = true;
+                        if matches!(o, Outcome::Proved(_)) {
+                            end_clock = end_clock.max(t);
+                        } else {
+                            // The par ends when its first branch fails.
+                            stopping = Some(t);
+                            end_clock = t;
+                        }
                     }
                     outcomes[j] = Some(o);
                 }
