@@ -76,6 +76,18 @@ impl Default for WorldState {
 }
 
 impl WorldState {
+    /// A state whose only world, `'$world'(0)` and current, is `w` (a
+    /// projection engine's).
+    pub fn starting_with(w: World, flags: PhysicsFlags) -> WorldState {
+        let mut worlds = HandleTable::default();
+        let current = worlds.insert_kept(w);
+        WorldState {
+            worlds,
+            current,
+            flags,
+        }
+    }
+
     /// The current world.
     pub fn current_world(&self) -> &World {
         &self.worlds[self.current]
