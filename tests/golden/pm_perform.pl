@@ -4,7 +4,8 @@
 % the world: the base pose after navigation, the head after look_at, the
 % cup attached and carried after a grasp and a lift, the cup released at
 % the put-down location, the drawer's and the door's joints after open and
-% close; every change is undone on backtracking. Then the KB's projection settings
+% close; every change is undone on backtracking. Then the KB's projection settings,
+% the events each action emits inside a projection (an infeasible grasp emits none)
 % and the errors.
 :- dynamic(projection_setting/2).
 :- consult('../../kb/kitchen.pl').
@@ -40,3 +41,16 @@ picked :-
 
 %   The put-down location: 5 cm to the left of where the cup stood, on the counter.
 put_down_pose(pose([-1.25, 1.62, 0.9305], [0.0, 0.0, 0.0, 1.0])).
+
+%   events(+Goal): project Goal (seed 1) and print its events, times rounded, the
+%   action designators shown by their verb.
+events(G) :-
+    project(G, [seed(1)], TL),
+    timeline_events(TL, Es),
+    forall(member(T-E, Es), ( T1 is round(T * 1000) / 1000, short(E, S), writeq(T1-S), nl )).
+
+short(action_started(M, an(action, Ps)), started(M, V)) :- !, verb(Ps, V).
+short(action_finished(M, an(action, Ps)), finished(M, V)) :- !, verb(Ps, V).
+short(E, E).
+
+verb(Ps, V) :- ( memberchk(to(V), Ps) -> true ; memberchk(type(V), Ps) ).
