@@ -221,7 +221,7 @@ pub fn set_joints(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
         }
         Ok((k, out))
     })?;
-    let md = &mut ws(m).worlds[cur].models[k];
+    let md = ws(m).worlds[cur].model_mut(k);
     let name = md.name;
     let old: Vec<(usize, f64)> = pairs.iter().map(|&(j, _)| (j, md.joints[j])).collect();
     for &(j, v) in &pairs {
@@ -232,7 +232,7 @@ pub fn set_joints(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
         if let Some(w) = m.ext::<WorldState>().worlds.get_mut(cur) {
             // By name and checked: the model may have been replaced since.
             if let Some(k) = w.find_model(name) {
-                let md = &mut w.models[k];
+                let md = w.model_mut(k);
                 for &(j, v) in old.iter().rev() {
                     if let Some(x) = md.joints.get_mut(j) {
                         *x = v;

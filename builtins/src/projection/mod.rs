@@ -179,9 +179,11 @@ fn project_all(m: &mut Machine, args: &[Cell], opts: Option<Cell>) -> PResult<bo
         .clamp(1, n.max(1));
     let ws = {
         let st = m.ext::<WorldState>();
+        let mut worlds = crate::handles::HandleTable::default();
+        let current = worlds.insert_kept(st.current_world().clone());
         WorldState {
-            worlds: vec![st.current_world().clone()],
-            current: 0,
+            worlds,
+            current,
             flags: st.flags.clone(),
         }
     };

@@ -144,9 +144,11 @@ fn run_branch(
             return;
         }
     };
+    let mut worlds = crate::handles::HandleTable::default();
+    let current = worlds.insert_kept(world);
     *m.ext::<WorldState>() = WorldState {
-        worlds: vec![world],
-        current: 0,
+        worlds,
+        current,
         flags: setup.flags,
     };
     m.ext::<TimelineState>().preferred = setup.preferred;

@@ -78,9 +78,9 @@ fn implicit(m: &mut Machine) -> PResult<(usize, Shared)> {
 /// Put a snapshot in the engine's world table so that `with_world/2` can
 /// make it current: the one place the timeline makes world handles.
 fn register_world(m: &mut Machine, w: World) -> usize {
-    let st = m.ext::<WorldState>();
-    st.worlds.push(w);
-    st.worlds.len() - 1
+    // Kept (never reclaimed by backtracking): the event's handle is cached
+    // on the timeline and given out again.
+    m.ext::<WorldState>().worlds.insert_kept(w)
 }
 
 /// The world handle of event `i` of `tl`, made on first use.
