@@ -2,7 +2,8 @@
 % project's kitchen (kb/kitchen.pl): seeded and lazy; every solution is
 % checked again here by putting the object (or the robot) there and asking
 % the predicates the designator names; the limits (max_location_samples,
-% 30 rejections in a row); a designator for an object's place, for the
+% 30 rejections in a row: counted with a probe whose grasps count how often
+% they are asked for); a designator for an object's place, for the
 % robot's place, and for the robot's place to reach an object at a place
 % it is not yet; the errors.
 :- consult('../../kb/kitchen.pl').
@@ -42,3 +43,30 @@ reaches_at_from(L, B) :-
     \+ \+ ( assert_pose(cup, L), assert_pose(pr2, B), reachable(pr2, cup) ).
 
 table_place(pose([1.2, -0.5, 0.8005], [0.0, 0.0, 0.0, 1.0])).
+
+%   A probe: an object whose type's grasps count how often they are asked for, so
+%   that the number of candidates resolve/2 tests (each reachable_for test asks
+%   poses_for_reaching/3, which asks for the grasps once) can be seen. It has no
+%   grasp, so every candidate is rejected.
+:- multifile(grasp/4).
+:- dynamic(probed/1).
+grasp(probe, _, _, _) :-
+    (   retract(probed(N0))
+    ->  N is N0 + 1
+    ;   N = 1
+    ),
+    assertz(probed(N)),
+    fail.
+:- spawn(probe1, probe, cylinder(0.03, 0.05), pose([2.0, 1.5, 0.025], [0, 0, 0, 1])).
+
+%   tested(+MaxSamples, -N): how many candidates a designator that rejects every
+%   candidate tests before it gives up.
+tested(Max, N) :-
+    retractall(probed(_)),
+    set_physics_flag(max_location_samples, Max),
+    \+ resolve(a(location, [on(table), for(probe1), reachable_for(pr2)]), _),
+    set_physics_flag(max_location_samples, 50),
+    (   probed(N)
+    ->  true
+    ;   N = 0
+    ).
