@@ -169,6 +169,17 @@ impl<T> HandleTable<T> {
         }
     }
 
+    /// The values alive, by ascending id (the table is consumed).
+    pub fn into_values(self) -> Vec<T> {
+        let mut v: Vec<(usize, T)> = self
+            .entries
+            .into_iter()
+            .map(|(k, e)| (k, e.value))
+            .collect();
+        v.sort_unstable_by_key(|(k, _)| *k);
+        v.into_iter().map(|(_, t)| t).collect()
+    }
+
     /// The ids alive, ascending.
     pub fn ids(&self) -> Vec<usize> {
         let mut v: Vec<usize> = self.entries.keys().copied().collect();
