@@ -667,7 +667,15 @@ fn world_copy(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
 fn simulate(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     let w = terms::world(m, args[0])?;
     let secs = terms::non_negative(m, args[1])?;
-    let moved = physics::run(&ws(m).worlds[w], secs, None, None).unwrap_or_default();
+    if secs > physics::MAX_SIMULATE_SECONDS {
+        return Err(PrologError::domain_err(
+            "simulated_seconds",
+            m.deref(args[1]),
+        ));
+    }
+    let stop = m.interrupt.clone();
+    let moved =
+        physics::run(&ws(m).worlds[w], secs, None, Some(&stop)).map_err(|e| aborted(m, e))?;
     let world = &mut ws(m).worlds[w];
     let mut undo = Vec::with_capacity(moved.len());
     for (i, before, after) in moved {
@@ -780,6 +788,14 @@ fn above(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     })
 }
 
+/// A physics run stopped by Ctrl-C: the flag is taken down and the query
+/// aborts, as the machine's own poll does (`% Execution Aborted`).
+fn aborted(m: &mut Machine, e: physics::Interrupted) -> PrologError {
+    m.interrupt
+        .store(false, std::sync::atomic::Ordering::Relaxed);
+    e.into()
+}
+
 /// `'$stable'(?W, ?O, -List)`: the stable objects (just `[O]` or `[]` when
 /// O is given).
 fn stable_list(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
@@ -787,16 +803,19 @@ fn stable_list(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     let wi = terms::world(m, args[0])?;
     let secs = ws(m).flags.stable_time;
     let o = m.deref(args[1]);
+    let stop = m.interrupt.clone();
     let cells = with_world_ref(m, wi, |m, w| -> PResult<Vec<Cell>> {
         match o {
-            Cell::Ref(_) => Ok(physics::stable_objects(w, secs)
+            Cell::Ref(_) => Ok(physics::stable_objects_checked(w, secs, Some(&stop))
+                .map_err(|e| aborted(m, e))?
                 .into_iter()
                 .map(|i| Cell::Atom(w.objects[i].name))
                 .collect()),
             _ => {
                 let t = terms::target(m, w, o)?;
                 let ok = match t {
-                    Target::Object(i) => physics::stable(w, i, secs),
+                    Target::Object(i) => physics::stable_checked(w, i, secs, Some(&stop))
+                        .map_err(|e| aborted(m, e))?,
                     _ => true,
                 };
                 Ok(if ok { vec![o] } else { Vec::new() })
@@ -946,7 +965,13 @@ fn set_physics_flag(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
         return Err(PrologError::Instantiation);
     }
     match name.name() {
-        "stable_time" => ws(m).flags.stable_time = terms::positive(m, v)?,
+        "stable_time" => {
+            let t = terms::positive(m, v)?;
+            if t > physics::MAX_STABLE_TIME {
+                return Err(PrologError::domain_err("stable_time", v));
+            }
+            ws(m).flags.stable_time = t;
+        }
         "contact_tolerance" => ws(m).flags.contact_tolerance = terms::non_negative(m, v)?,
         "visibility_threshold" => {
             let x = num(m, v)?;

@@ -478,3 +478,156 @@ fn stable_objects_the_two_ways_agree() {
     assert!(!holds(&mut m, "stable(ball)").unwrap());
     assert!(holds(&mut m, "stable(o7)").unwrap());
 }
+
+/// Household meshes of the shared data (their convex hulls simulate) set
+/// exactly on the table's face, turned, are stable; the proof leaves
+/// meshes to the simulation. Skipped without `../shared/data`.
+#[test]
+fn meshes_set_on_a_face_are_stable() {
+    let Some(d) = envision_builtins::embed::shared_data() else {
+        eprintln!("skipped: ../shared/data absent");
+        return;
+    };
+    let mut m = engine().expect("engine");
+    assert_holds(
+        &mut m,
+        "spawn(table, table, box(1.0, 0.8, 0.75), pose([0,0,0.375],[0,0,0,1]), [static(true)])",
+    );
+    for (k, f) in ["mug", "bowl", "plate", "mondamin"].iter().enumerate() {
+        let file = d.join(format!("objects/cram/{f}.stl"));
+        assert_holds(
+            &mut m,
+            &format!(
+                "spawn({f}, thing, mesh('{}'), pose([0,0,2],[0,0,0,1]))",
+                file.display()
+            ),
+        );
+        let w = current(&mut m);
+        let i = w.objects.len() - 1;
+        let b = w.body_box(envision_builtins::world::BodyId::Object(i));
+        let z = 2.0 - (b.min.z - 0.75);
+        for (x, turn) in [(0.0, 0.0), (0.1, 0.3), (0.0, std::f64::consts::FRAC_PI_2)] {
+            let p = Pose::new(DVec3::new(x, 0.0, z), yaw(turn));
+            assert_holds(&mut m, &format!("set_pose({f}, {})", pose_term(&p)));
+            let w = current(&mut m);
+            assert!(!physics::clearly_stable(&w, i, 0.5), "{f} proved");
+            assert!(physics::stable(&w, i, 0.5), "{f} at {x}, turned {turn}");
+        }
+        assert_holds(&mut m, &format!("set_pose({f}, {})", pose_term(&parked(k))));
+    }
+}
+
+/// A scene that takes a while to simulate: 20 cups in a row on a table,
+/// 5 mm apart, so that none is proved and each one's cluster is all 20.
+fn busy_scene() -> Machine {
+    let mut m = engine().expect("engine");
+    assert_holds(
+        &mut m,
+        "spawn(table, table, box(1.0, 0.8, 0.75), pose([0,0,0.375],[0,0,0,1]), [static(true)])",
+    );
+    for k in 0..20 {
+        let (x, y) = (
+            -0.45 + 0.065 * (k % 10) as f64,
+            -0.1 + 0.065 * (k / 10) as f64,
+        );
+        assert_holds(
+            &mut m,
+            &format!("spawn(o{k}, cup, cylinder(0.03, 0.1), pose([{x},{y},0.8],[0,0,0,1]))"),
+        );
+    }
+    m
+}
+
+/// Ctrl-C (the engine's interrupt flag, raised from another thread as the
+/// signal handler does) stops `simulate/2` mid-run with the machine's
+/// `'$aborted'` ball, the flag is taken down and the world is unchanged;
+/// `stable` passes the flag down to its runs.
+#[test]
+fn ctrl_c_stops_a_long_simulation() {
+    let mut m = busy_scene();
+    // A ball falling for ever keeps the run awake (rapier skips resting
+    // bodies).
+    assert_holds(
+        &mut m,
+        "spawn(ball, ball, sphere(0.05), pose([5,5,1],[0,0,0,1]))",
+    );
+    let flag = m.interrupt.clone();
+    let raiser = std::thread::spawn(move || {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        flag.store(true, std::sync::atomic::Ordering::Relaxed);
+    });
+    let r = envision_builtins::embed::query(&mut m, "simulate(_, 3000)", &[]);
+    raiser.join().unwrap();
+    match r {
+        Err(envision_interpreter::PrologError::Thrown(ball)) => assert!(matches!(
+            ball.root(),
+            envision_interpreter::Cell::Atom(a) if a.name() == "$aborted"
+        )),
+        other => panic!("simulate: {other:?}"),
+    }
+    assert!(!m.interrupt.load(std::sync::atomic::Ordering::Relaxed));
+    m.reset();
+    assert!(holds(
+        &mut m,
+        "object_pose(ball, pose([X,_,Z],_)), X =:= 5, Z =:= 1"
+    )
+    .unwrap());
+    // The runs of stable poll the flag too.
+    let w = current(&mut m);
+    let up = std::sync::atomic::AtomicBool::new(true);
+    assert_eq!(
+        physics::stable_checked(&w, 3, 60.0, Some(&up)),
+        Err(physics::Interrupted)
+    );
+    assert_eq!(
+        physics::stable_objects_checked(&w, 60.0, Some(&up)),
+        Err(physics::Interrupted)
+    );
+    let down = std::sync::atomic::AtomicBool::new(false);
+    assert_eq!(physics::stable_checked(&w, 3, 0.5, Some(&down)), Ok(true));
+}
+
+/// Limits that make no sense are a `domain_error` naming the predicate.
+#[test]
+fn absurd_times_are_domain_errors() {
+    let mut m = busy_scene();
+    for (goal, want) in [
+        (
+            "simulate(_, 1.0e6)",
+            "error(domain_error(simulated_seconds,1.0e6),simulate/2)",
+        ),
+        (
+            "simulate(_, -1)",
+            "error(domain_error(not_less_than_zero,-1),simulate/2)",
+        ),
+        (
+            "X is nan, simulate(_, X)",
+            "error(domain_error(not_less_than_zero,_),simulate/2)",
+        ),
+        (
+            "X is inf, simulate(_, X)",
+            "error(domain_error(not_less_than_zero,_),simulate/2)",
+        ),
+        (
+            "set_physics_flag(stable_time, 1.0e6)",
+            "error(domain_error(stable_time,1.0e6),set_physics_flag/2)",
+        ),
+        (
+            "set_physics_flag(stable_time, 0)",
+            "error(domain_error(positive_number,0),set_physics_flag/2)",
+        ),
+        (
+            "X is nan, set_physics_flag(stable_time, X)",
+            "error(domain_error(positive_number,_),set_physics_flag/2)",
+        ),
+    ] {
+        let q = format!("catch(({goal}), E, true), subsumes_term({want}, E)");
+        assert!(holds(&mut m, &q).unwrap_or(false), "{goal}");
+    }
+    // The limits themselves are accepted.
+    assert!(holds(
+        &mut m,
+        "set_physics_flag(stable_time, 60), physics_flag(stable_time, T), T =:= 60"
+    )
+    .unwrap());
+}

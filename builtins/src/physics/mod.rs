@@ -89,6 +89,16 @@ pub const POLL_STEPS: usize = 64;
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Interrupted;
 
+impl From<Interrupted> for envision_interpreter::PrologError {
+    /// The ball the machine throws on Ctrl-C (`'$aborted'`), so that the
+    /// toplevel prints `% Execution Aborted`.
+    fn from(_: Interrupted) -> Self {
+        envision_interpreter::PrologError::Thrown(envision_interpreter::FlatTerm::atomic(
+            envision_interpreter::Cell::Atom(envision_interpreter::Atom::new("$aborted")),
+        ))
+    }
+}
+
 /// The flag a run polls: the engine's `interrupt` (set by Ctrl-C), or
 /// none (benches, internal callers).
 pub type Stop<'a> = Option<&'a AtomicBool>;
