@@ -1,5 +1,6 @@
 //! Criterion benchmarks of the world library (issue 3): `world_copy/2` of a
-//! kitchen + PR2 + 20 objects, `stable/2` in a 20-object scene, contact over
+//! kitchen + PR2 + 20 objects, `stable/2` on the PyBullet anchor's small
+//! scene (issue 9: proved and simulated) and in a 20-object scene, contact over
 //! all pairs of the kitchen with 20 objects, and loading the real PR2.
 //! Scenes with real models need `../shared/data` (or `ENVISION_DATA`);
 //! without it those benchmarks say "skipped" and only the primitive scene
@@ -44,20 +45,61 @@ fn table_scene() -> Machine {
     m
 }
 
+/// The PyBullet anchor's small scene (`../shared/bench/pybullet`): a static
+/// table box 1.0 x 0.8 x 0.75 centred at (0, 0, 0.375), a cup (cylinder
+/// r 0.04, h 0.1, 0.2 kg) standing exactly on its top face at the middle,
+/// a ball (r 0.05, 0.1 kg) in the air at (0.3, 0, 1.5).
+fn anchor_scene() -> Machine {
+    let mut m = engine().expect("engine");
+    for g in [
+        "spawn(table, table, box(1.0, 0.8, 0.75), pose([0,0,0.375],[0,0,0,1]), [static(true)])",
+        "spawn(cup, cup, cylinder(0.04, 0.1), pose([0,0,0.8],[0,0,0,1]), [mass(0.2)])",
+        "spawn(ball, ball, sphere(0.05), pose([0.3,0,1.5],[0,0,0,1]), [mass(0.1)])",
+    ] {
+        run(&mut m, g);
+    }
+    m
+}
+
 fn current(m: &mut Machine) -> World {
     let s = m.ext::<WorldState>();
     s.worlds[s.current].clone()
 }
 
 fn benches(c: &mut Criterion) {
+    let mut a = anchor_scene();
+    let aw = current(&mut a);
+    c.bench_function("stable/2 cup, anchor scene (proved)", |b| {
+        b.iter(|| black_box(physics::stable(&aw, 1, 0.5)))
+    });
+    c.bench_function("stable/2 cup, anchor scene (simulated)", |b| {
+        b.iter(|| black_box(physics::stable_by_simulation(&aw, 1, 0.5, None)))
+    });
+    c.bench_function("stable/2 ball, anchor scene (simulated, falls)", |b| {
+        b.iter(|| black_box(physics::stable(&aw, 2, 0.5)))
+    });
+    c.bench_function("stable(cup) through Prolog, anchor scene", |b| {
+        b.iter(|| black_box(holds(&mut a, "stable(cup)").unwrap_or(false)))
+    });
+    c.bench_function("stable(X) through Prolog, anchor scene", |b| {
+        b.iter(|| black_box(holds(&mut a, "stable(X)").unwrap_or(false)))
+    });
     let mut m = table_scene();
     let w = current(&mut m);
     c.bench_function("stable/2 one object, 20-object table scene", |b| {
         b.iter(|| black_box(physics::stable(&w, 5, 0.5)))
     });
+    c.bench_function(
+        "stable/2 one object, 20-object table scene (simulated)",
+        |b| b.iter(|| black_box(physics::stable_by_simulation(&w, 5, 0.5, None))),
+    );
     c.bench_function("stable/2 all objects, 20-object table scene", |b| {
         b.iter(|| black_box(physics::stable_objects(&w, 0.5)))
     });
+    c.bench_function(
+        "stable/2 all objects, 20-object table scene (simulated)",
+        |b| b.iter(|| black_box(physics::stable_objects_by_simulation(&w, 0.5, None))),
+    );
     c.bench_function("stable(o5) through Prolog, 20-object table scene", |b| {
         b.iter(|| black_box(holds(&mut m, "stable(o5)").unwrap_or(false)))
     });

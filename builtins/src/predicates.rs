@@ -1214,7 +1214,7 @@ pub const WORLD_PREDICATES: &[Builtin] = &[
         2,
         simulate,
         "+world, +number",
-        "Run the physics of a world forward; undone on backtracking."
+        "Run the physics of a world forward (at most 3600 s; Ctrl-C stops it); undone on backtracking."
     ),
     det!(
         "$contacts",
