@@ -631,3 +631,66 @@ fn absurd_times_are_domain_errors() {
     )
     .unwrap());
 }
+
+/// The grid's shapes set exactly on a link of a real URDF, the IAI kitchen
+/// island's surface (a box among the kitchen's meshes), turned, at a few
+/// spots; in the air beside them. Both ways agree, and the resting ones
+/// are proved. Skipped without `../shared/data`.
+#[test]
+fn primitives_on_the_kitchen_island_are_stable() {
+    let Some(d) = envision_builtins::embed::shared_data() else {
+        eprintln!("skipped: ../shared/data absent");
+        return;
+    };
+    std::env::set_var("ENVISION_PACKAGE_PATH", d.join("packages"));
+    let mut m = engine().expect("engine");
+    assert_holds(
+        &mut m,
+        &format!(
+            "load_urdf('{}', kitchen, pose([0,0,0],[0,0,0,1]))",
+            d.join("worlds/kitchen.urdf").display()
+        ),
+    );
+    let top = envision_builtins::embed::query(
+        &mut m,
+        "bounding_box(link(kitchen, kitchen_island_surface), box(_, [_, _, Z]))",
+        &["Z"],
+    )
+    .unwrap()
+    .unwrap()[0]
+        .unwrap();
+    for (k, s) in SHAPES.iter().enumerate() {
+        assert_holds(
+            &mut m,
+            &format!(
+                "spawn({}, thing, {}, {}, [mass(0.2)])",
+                s.name,
+                s.term,
+                pose_term(&parked(k))
+            ),
+        );
+    }
+    let mut wrong = Vec::new();
+    for (k, s) in SHAPES.iter().enumerate() {
+        for (y, turn) in [(1.2, 0.0), (1.5, 0.3), (1.8, std::f64::consts::FRAC_PI_4)] {
+            for (lift, want) in [(0.0, true), (0.05, false)] {
+                let p = Pose::new(DVec3::new(-1.0, y, top + s.half_height + lift), yaw(turn));
+                let i = place(&mut m, k, &p);
+                let w = current(&mut m);
+                let sim = physics::stable_by_simulation(&w, i, 0.5, None).unwrap();
+                let clear = physics::clearly_stable(&w, i, 0.5);
+                if clear != want || sim != want || physics::stable(&w, i, 0.5) != want {
+                    wrong.push(format!(
+                        "{} at y {y} turned {turn:.2} lifted {lift}: simulated {sim}, proved {clear}",
+                        s.name
+                    ));
+                }
+                assert_holds(
+                    &mut m,
+                    &format!("set_pose({}, {})", s.name, pose_term(&parked(k))),
+                );
+            }
+        }
+    }
+    assert!(wrong.is_empty(), "{wrong:#?}");
+}
