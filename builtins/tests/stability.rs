@@ -335,6 +335,9 @@ fn a_cup_set_on_the_middle_of_a_table_is_stable() {
     assert!(holds(&mut m, "stable(cup)").unwrap());
     assert!(!holds(&mut m, "stable(ball)").unwrap());
     let w = current(&mut m);
+    assert!(physics::clearly_stable(&w, 1, 0.5));
+    assert!(physics::clearly_falls(&w, 2, 0.5));
+    assert!(!physics::stable_by_simulation(&w, 2, 0.5, None).unwrap());
     // Simulated, not only proved: the cup stays within a millimetre and
     // does not turn.
     let moved = physics::run(&w, 0.5, Some(&[1]), None).expect("not interrupted");
@@ -350,6 +353,7 @@ fn the_grid_by_simulation_and_by_proof() {
     let cases = grid(&faces);
     let mut wrong = Vec::new();
     let mut proved = 0;
+    let mut proved_falling = 0;
     let mut proved_wrong = Vec::new();
     for c in &cases {
         let i = place(&mut m, c.shape, &c.pose);
@@ -360,6 +364,12 @@ fn the_grid_by_simulation_and_by_proof() {
         if clear {
             proved += 1;
             if !c.stable || !simulated {
+                proved_wrong.push(&c.what);
+            }
+        }
+        if physics::clearly_falls(&w, i, 0.5) {
+            proved_falling += 1;
+            if c.stable || simulated || clear {
                 proved_wrong.push(&c.what);
             }
         }
@@ -393,10 +403,15 @@ fn the_grid_by_simulation_and_by_proof() {
     // cases away from edges): not a path that never runs.
     let positives = cases.iter().filter(|c| c.stable).count();
     eprintln!(
-        "{} cases, {positives} stable, {proved} of them proved",
+        "{} cases, {positives} stable, {proved} of them proved; {proved_falling} proved falling",
         cases.len()
     );
     assert!(proved * 2 > positives, "proved {proved} of {positives}");
+    // The cases in the air (one per shape and face) are proved to fall.
+    assert!(
+        proved_falling >= SHAPES.len() * faces.len(),
+        "{proved_falling}"
+    );
 }
 
 /// Cases the proof must leave to the simulation (something rests on it,
@@ -433,6 +448,7 @@ fn doubtful_cases_are_simulated() {
             .position(|o| o.name.name() == name)
             .unwrap();
         assert!(!physics::clearly_stable(&w, i, 0.5), "{name} proved");
+        assert!(!physics::clearly_falls(&w, i, 0.5), "{name} proved falling");
         assert!(
             physics::stable_by_simulation(&w, i, 0.5, None).unwrap(),
             "{name} simulated"

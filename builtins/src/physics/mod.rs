@@ -14,7 +14,8 @@
 //! set exactly on a face keeps its cores apart and rapier's contact comes
 //! from GJK's well-posed separated case (builtins/WORLD.md, "Stability").
 //! `stable` first asks [`resting`] whether the geometry alone proves the
-//! object stays, and simulates only when it cannot. Long runs poll the
+//! object stays, and [`falling`] whether it proves it falls, and simulates
+//! only when neither can. Long runs poll the
 //! engine's interrupt flag (Ctrl-C) every [`POLL_STEPS`] steps.
 
 use crate::pose::Pose;
@@ -25,6 +26,7 @@ use rapier3d::parry::shape::SharedShape;
 use rapier3d::prelude::{ColliderBuilder, PhysicsWorld, RigidBodyBuilder, RigidBodyHandle};
 use std::sync::atomic::{AtomicBool, Ordering};
 
+pub mod falling;
 pub mod resting;
 
 /// CRAM's stability bounds: an object that moves less than this in
@@ -34,7 +36,7 @@ pub const STABLE_DISTANCE: f64 = 0.005;
 pub const STABLE_ANGLE: f64 = 0.15;
 
 /// Standard gravity, m/s^2.
-const G: f64 = 9.81;
+pub(crate) const G: f64 = 9.81;
 
 /// One simulated object: index, pose before, pose after.
 pub type Moved = (usize, Pose, Pose);
@@ -275,7 +277,8 @@ pub fn stayed(before: &Pose, after: &Pose) -> bool {
 
 /// Is object `o` stable: does a copy of the world simulated for `seconds`
 /// leave it where it is? Static and held objects are stable. The clear
-/// cases are proved without simulating ([`resting::clearly_stable`]).
+/// cases are proved without simulating ([`resting::clearly_stable`],
+/// [`falling::clearly_falls`]).
 pub fn stable(w: &World, o: usize, seconds: f64) -> bool {
     stable_checked(w, o, seconds, None).unwrap_or(false)
 }
@@ -284,6 +287,9 @@ pub fn stable(w: &World, o: usize, seconds: f64) -> bool {
 pub fn stable_checked(w: &World, o: usize, seconds: f64, stop: Stop) -> Result<bool, Interrupted> {
     if !is_dynamic(w, o) || resting::clearly_stable(w, o, seconds) {
         return Ok(true);
+    }
+    if falling::clearly_falls(w, o, seconds) {
+        return Ok(false);
     }
     stable_by_simulation(w, o, seconds, stop)
 }
@@ -306,6 +312,7 @@ pub fn stable_by_simulation(
         .is_none_or(|(_, b, a)| stayed(b, a)))
 }
 
+pub use falling::clearly_falls;
 pub use resting::clearly_stable;
 
 /// The stable objects of the world, in object order: those proved stable,
@@ -320,12 +327,28 @@ pub fn stable_objects_checked(
     seconds: f64,
     stop: Stop,
 ) -> Result<Vec<usize>, Interrupted> {
-    // A proved object has no dynamic neighbour within the cluster's 2 cm:
-    // fixing it does not change the others' run.
-    let doubtful: Vec<usize> = (0..w.objects.len())
-        .filter(|&i| is_dynamic(w, i) && !resting::clearly_stable(w, i, seconds))
-        .collect();
-    stable_among(w, seconds, &doubtful, stop)
+    // A proved stable object has no dynamic neighbour within the
+    // cluster's 2 cm: fixing it does not change the others' run. A proved
+    // falling one stays out of the run only when no dynamic object lies in
+    // its way for the whole run (it could land on one and push it).
+    let reach = falling::fall(seconds) + 0.02;
+    let mut falls = Vec::new();
+    let mut doubtful = Vec::new();
+    for i in 0..w.objects.len() {
+        if !is_dynamic(w, i) || resting::clearly_stable(w, i, seconds) {
+            continue;
+        }
+        if falling::clearly_falls(w, i, seconds) {
+            falls.push(i);
+            if falling::room(w, i, true, reach) >= reach {
+                continue;
+            }
+        }
+        doubtful.push(i);
+    }
+    let mut out = stable_among(w, seconds, &doubtful, stop)?;
+    out.retain(|i| !falls.contains(i));
+    Ok(out)
 }
 
 /// [`stable_objects`] decided by simulation alone (one run of every
