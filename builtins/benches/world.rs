@@ -75,7 +75,7 @@ fn benches(c: &mut Criterion) {
     c.bench_function("stable/2 cup, anchor scene (simulated)", |b| {
         b.iter(|| black_box(physics::stable_by_simulation(&aw, 1, 0.5, None)))
     });
-    c.bench_function("stable/2 ball, anchor scene (simulated, falls)", |b| {
+    c.bench_function("stable/2 ball, anchor scene (proved to fall)", |b| {
         b.iter(|| black_box(physics::stable(&aw, 2, 0.5)))
     });
     c.bench_function("stable(cup) through Prolog, anchor scene", |b| {
