@@ -34,7 +34,8 @@ contact(A, B) :- contact(_, A, B).
 % Simulating a copy of W for stable_time (0.5 s) moves Obj less than 5 mm
 % and 0.15 rad (CRAM). The world itself never changes. An upright box,
 % cylinder or sphere resting on one fixed horizontal face, its centre of
-% mass well inside it and nothing else near, is stable without simulating.
+% mass well inside it and nothing else near, is stable without simulating;
+% a thing with nothing within 2 cm under it is not. Ctrl-C stops the run.
 stable(W, O) :- '$stable'(W, O, L), '$world_member'(O, L).
 
 %% stable(?Obj)
