@@ -38,3 +38,26 @@ predsort(P, L, Sorted) :-
     '$predmerge'(P, T1, T2, R).
 '$predmerge_'(<, P, H1, H2, T1, T2, [H1|R]) :-
     '$predmerge'(P, T1, [H2|T2], R).
+
+%% sub_term(?Sub, +Term)
+%  Sub is Term or one of its subterms, on backtracking (SWI's
+%  library(occurs); Term first, then its arguments left to right).
+sub_term(X, X).
+sub_term(X, Term) :-
+    compound(Term),
+    '$sub_term_args'(X, Term).
+
+'$sub_term_args'(X, Term) :-
+    Term =.. [_|Args],
+    member(A, Args),
+    sub_term(X, A).
+
+%% occurrences_of_term(@Sub, @Term, ?Count)
+%  Count is the number of subterms of Term that are variants of Sub.
+occurrences_of_term(Sub, Term, Count) :-
+    aggregate_all(count, ( sub_term(S, Term), S =@= Sub ), Count).
+
+%% occurrences_of_var(@Var, @Term, ?Count)
+%  Count is the number of times the variable Var occurs in Term.
+occurrences_of_var(V, Term, Count) :-
+    aggregate_all(count, ( sub_term(S, Term), S == V ), Count).

@@ -37,7 +37,8 @@ use std::sync::atomic::Ordering;
 use std::sync::Arc;
 
 /// The resumption state of a nondeterministic native.
-type State = Option<Box<dyn Any + Send>>;
+/// The saved state of a nondeterministic native.
+pub type State = Option<Box<dyn Any + Send>>;
 
 // ------------------------------------------------------------------ helpers
 
@@ -662,7 +663,7 @@ fn general_head(name: Atom, arity: u32) -> FlatTerm {
 }
 
 /// `f(A, B)` of two flat terms.
-fn flat_pair(f: Atom, a: &FlatTerm, b: &FlatTerm) -> FlatTerm {
+pub fn flat_pair(f: Atom, a: &FlatTerm, b: &FlatTerm) -> FlatTerm {
     let mut out = FlatTerm {
         cells: vec![
             Cell::Cmp(1),

@@ -2112,6 +2112,13 @@ fn print_message(m: &mut Machine, a: &[Cell]) -> PResult<bool> {
     Ok(true)
 }
 
+/// `'$message_text'(+Message, -Text)`: what print_message/2 prints for
+/// Message, without its prefix, as an atom (for plunit's report).
+fn message_text2(m: &mut Machine, a: &[Cell]) -> PResult<bool> {
+    let text = message_text(m, a[0]);
+    Ok(m.unify(a[1], Cell::Atom(Atom::new(&text))))
+}
+
 /// The text of a message term: `format(Fmt, Args)`, an error term (in the
 /// words of `messages.rs`, after `Name/Arity: ` when the context names a
 /// predicate), or `Unknown message: Term`.
@@ -2558,6 +2565,7 @@ pub const IO: &[Builtin] = &[
     b!("$wot_close", 1, wot_close, "+token", "Stop capturing output, dropping it.", false),
     b!("$wot_done", 2, wot_done, "+token, +spec", "Stop capturing output and unify it.", false),
     b!("print_message", 2, print_message, "+kind, +message", "Print a message on user_error (error, warning).", false),
+    b!("$message_text", 2, message_text2, "+message, -atom", "Internal: the text print_message/2 prints.", false),
     b!("exists_file", 1, exists_file, "+file", "The file exists (and is not a directory).", false),
     b!("exists_directory", 1, exists_directory, "+directory", "The directory exists.", false),
     b!("absolute_file_name", 2, absolute_file_name2, "+spec, -absolute", "The absolute file name of a spec.", false),

@@ -36,6 +36,9 @@ pub struct LoadState {
     pub prelude: bool,
     /// Messages printed (warnings and errors) while loading.
     pub errors: usize,
+    /// The plunit unit open between `begin_tests/1` and `end_tests/1`:
+    /// its `test/1,2` clauses become `'$plunit_test'/4` facts of the unit.
+    pub unit: Option<Atom>,
 }
 
 /// Where a message is about.
@@ -77,17 +80,73 @@ pub fn resolve(m: &mut Machine, spec: &str) -> PathBuf {
     p
 }
 
-/// Text of an atom or string cell (file names).
+/// The SWI-Prolog libraries whose predicates envision has built in (in
+/// Rust or in the prelude): loading one of them succeeds and does nothing,
+/// since they are always there. Any other `library(Name)` is an
+/// `existence_error(source_sink, library(Name))`, as SWI-Prolog raises for a
+/// library it does not have.
+pub const LIBRARIES: &[&str] = &[
+    "aggregate",
+    "apply",
+    "apply_macros",
+    "debug",
+    "error",
+    "filesex",
+    "gensym",
+    "listing",
+    "lists",
+    "occurs",
+    "option",
+    "ordsets",
+    "pairs",
+    "plunit",
+    "random",
+    "readutil",
+    "solution_sequences",
+    "sort",
+    "statistics",
+    "strings",
+    "yall",
+];
+
+/// The text of `Name` in `library(Name)`: an atom, or a path written with
+/// `/` (`library(dcg/basics)`).
+fn library_name(m: &Machine, c: Cell) -> Option<String> {
+    let mut parts = Vec::new();
+    let mut work = vec![c];
+    while let Some(t) = work.pop() {
+        match m.deref(t) {
+            Cell::Atom(a) => parts.push(a.name().to_string()),
+            t => match m.heap.functor_of(t) {
+                Some((f, 2, a)) if f == atoms::SLASH && matches!(t, Cell::Cmp(_)) => {
+                    work.push(m.heap.cell(a + 1));
+                    work.push(m.heap.cell(a));
+                }
+                _ => return None,
+            },
+        }
+    }
+    Some(parts.join("/"))
+}
+
+/// Text of an atom or string cell (file names); `None` for a library that
+/// envision has built in.
 fn spec_text(m: &Machine, c: Cell) -> PResult<Option<String>> {
     match m.deref(c) {
         Cell::Ref(_) => Err(PrologError::Instantiation),
         Cell::Atom(a) => Ok(Some(a.name().to_string())),
         Cell::Str(i) => Ok(Some(m.heap.string(i).to_string())),
         c @ Cell::Cmp(_) => {
-            // library(Name): the prelude is always loaded.
-            if let Some((f, 1, _)) = m.heap.functor_of(c) {
+            if let Some((f, 1, a)) = m.heap.functor_of(c) {
                 if f.name() == "library" {
-                    return Ok(None);
+                    let name = m.deref(m.heap.cell(a));
+                    if let Cell::Ref(_) = name {
+                        return Err(PrologError::Instantiation);
+                    }
+                    return match library_name(m, name) {
+                        Some(n) if LIBRARIES.contains(&n.as_str()) => Ok(None),
+                        _ => Err(PrologError::existence_err("source_sink", c)),
+                    };
                 }
             }
             Err(PrologError::domain_err("source_sink", c))
@@ -254,6 +313,10 @@ pub fn load_text(m: &mut Machine, text: &str, file: &str) -> PResult<()> {
         }
     }
     ld.flush();
+    // A unit left open ends with its file, as in SWI-Prolog.
+    if !m.ext::<LoadState>().files.is_empty() {
+        m.ext::<LoadState>().unit = None;
+    }
     for (g, line) in std::mem::take(&mut ld.init) {
         run_directive(m, &g, file, line)?;
     }
@@ -309,6 +372,11 @@ fn handle_term(
             return run_directive(m, &ft, file, line);
         }
     }
+    // plunit: a test clause inside begin_tests/end_tests.
+    let c = match m.ext::<LoadState>().unit {
+        Some(unit) => plunit_clause(m, c, unit, line),
+        None => c,
+    };
     // term_expansion/2 and DCG rules.
     let mut clauses = vec![c];
     if user_defined(m, "term_expansion", 2) {
@@ -359,6 +427,72 @@ fn handle_term(
     Ok(())
 }
 
+/// Inside a plunit unit, `test(Name) :- Body` and `test(Name, Options) :-
+/// Body` become `'$plunit_test'(Unit, Name, Options, Line) :- Body`, which
+/// run_tests/0,1 (prelude/plunit.pl) reads back with clause/2, so that the
+/// options share their variables with the body. Other clauses are kept.
+fn plunit_clause(m: &mut Machine, c: Cell, unit: Atom, line: usize) -> Cell {
+    let (head, body) = match m.heap.functor_of(c) {
+        Some((f, 2, a)) if f == atoms::NECK => (m.deref(m.heap.cell(a)), Some(m.heap.cell(a + 1))),
+        _ => (c, None),
+    };
+    let (name, opts) = match m.heap.functor_of(head) {
+        Some((f, 1, a)) if f.name() == "test" && matches!(head, Cell::Cmp(_)) => {
+            (m.heap.cell(a), Cell::Atom(atoms::NIL))
+        }
+        Some((f, 2, a)) if f.name() == "test" && matches!(head, Cell::Cmp(_)) => {
+            (m.heap.cell(a), m.heap.cell(a + 1))
+        }
+        _ => return c,
+    };
+    let h = m.heap.compound(
+        Atom::new("$plunit_test"),
+        &[Cell::Atom(unit), name, opts, Cell::Int(line as i64)],
+    );
+    match body {
+        Some(b) => m.heap.compound(atoms::NECK, &[h, b]),
+        None => h,
+    }
+}
+
+/// `'$plunit_open'(+Unit)`: the clauses loaded from now on belong to Unit.
+fn plunit_open(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
+    match m.deref(args[0]) {
+        Cell::Atom(u) => {
+            m.ext::<LoadState>().unit = Some(u);
+            Ok(true)
+        }
+        Cell::Ref(_) => Err(PrologError::Instantiation),
+        c => Err(PrologError::type_err("atom", c)),
+    }
+}
+
+/// `'$plunit_close'(+Unit)`: Unit is no longer open; closing a unit that
+/// is not the open one is SWI-Prolog's `context_error(plunit_close(Unit,
+/// Open))`.
+fn plunit_close(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
+    let u = m.deref(args[0]);
+    let open = m.ext::<LoadState>().unit;
+    match (u, open) {
+        (Cell::Atom(u), Some(o)) if u == o => {
+            m.ext::<LoadState>().unit = None;
+            Ok(true)
+        }
+        (Cell::Ref(_), _) => Err(PrologError::Instantiation),
+        _ => {
+            let o = match open {
+                Some(o) => Cell::Atom(o),
+                None => Cell::Atom(atoms::MINUS),
+            };
+            let t = m.heap.compound(Atom::new("plunit_close"), &[u, o]);
+            let f = m.heap.compound(Atom::new("context_error"), &[t]);
+            let v = m.heap.new_var();
+            let e = m.heap.compound(atoms::ERROR, &[f, v]);
+            Err(PrologError::Thrown(copy::flat_of(&m.heap, e)))
+        }
+    }
+}
+
 fn list_items(m: &Machine, l: Cell) -> Vec<Cell> {
     let l = m.deref(l);
     if let Cell::Lst(_) | Cell::Atom(atoms::NIL) = l {
@@ -405,6 +539,12 @@ fn add_clause(m: &mut Machine, c: Cell, ld: &mut Load) -> PResult<()> {
         ld.flush();
         if !pred.is_dynamic() {
             pred.clear();
+        }
+        if !prelude {
+            if let Some(f) = m.ext::<LoadState>().files.last().cloned() {
+                let mut pf = m.db.pred_files.lock().unwrap_or_else(|e| e.into_inner());
+                pf.insert((name, arity), f);
+            }
         }
     }
     match &mut ld.batch {
@@ -536,14 +676,138 @@ fn ignore_decl(_m: &mut Machine, _args: &[Cell]) -> PResult<bool> {
     Ok(true)
 }
 
+/// `use_module(File)`, `use_module(File, Imports)`: a file of the user's is
+/// loaded once, as `ensure_loaded/1` loads it (envision has one module, so
+/// its `module/2` header and the import list do not restrict what is
+/// visible); a library must be one envision has built in.
+fn use_module(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
+    consult_spec(m, args[0], true)
+}
+
 fn initialization1(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     // Called at run time (not as a directive): run the goal now.
     let ok = m.solve_once(args[0])?;
     Ok(ok)
 }
 
+/// `prolog_load_context(?Key, ?Value)` (SWI-Prolog): what is being loaded,
+/// while a file loads: `source` and `file` (its absolute name), `directory`,
+/// `module` (always `user`: envision has one module), `dialect` (`swi`,
+/// whose conventions envision follows). Fails when no file is loading.
+fn prolog_load_context(
+    m: &mut Machine,
+    args: &[Cell],
+    st: &mut crate::library::database::State,
+) -> PResult<bool> {
+    let (file, dir) = {
+        let ls = m.ext::<LoadState>();
+        match (ls.files.last(), ls.dirs.last()) {
+            (Some(f), Some(d)) => (f.clone(), d.display().to_string()),
+            _ => return Ok(false),
+        }
+    };
+    let target = m.heap.compound(atoms::MINUS, &[args[0], args[1]]);
+    crate::library::database::answers(m, target, st, |_m| {
+        let pair = |k: &str, v: &str| {
+            crate::library::database::flat_pair(
+                atoms::MINUS,
+                &FlatTerm::atomic(Cell::Atom(Atom::new(k))),
+                &FlatTerm::atomic(Cell::Atom(Atom::new(v))),
+            )
+        };
+        Ok(vec![
+            pair("module", "user"),
+            pair("source", &file),
+            pair("file", &file),
+            pair("directory", &dir),
+            pair("dialect", "swi"),
+        ])
+    })
+}
+
+/// `'$loaded_files'(-Files)`: the absolute names of the files loaded so
+/// far, in order (for `source_file/1`).
+fn loaded_files(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
+    let files =
+        m.db.loaded_files
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .clone();
+    let cells: Vec<Cell> = files.iter().map(|f| Cell::Atom(Atom::new(f))).collect();
+    let l = m.heap.list(&cells);
+    Ok(m.unify(args[0], l))
+}
+
+/// `'$pred_files'(-Pairs)`: `Head-File` for every user predicate loaded
+/// from a file, sorted by file and name (for `source_file/2`).
+fn pred_files(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
+    let mut v: Vec<((Atom, u32), String)> =
+        m.db.pred_files
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .iter()
+            .map(|(k, f)| (*k, f.clone()))
+            .collect();
+    v.sort_by(|a, b| (&a.1, a.0 .0.name(), a.0 .1).cmp(&(&b.1, b.0 .0.name(), b.0 .1)));
+    let mut cells = Vec::new();
+    for ((n, ar), f) in v {
+        let head = if ar == 0 {
+            Cell::Atom(n)
+        } else {
+            let vars: Vec<Cell> = (0..ar).map(|_| m.heap.new_var()).collect();
+            m.heap.compound(n, &vars)
+        };
+        let p = m
+            .heap
+            .compound(atoms::MINUS, &[head, Cell::Atom(Atom::new(&f))]);
+        cells.push(p);
+    }
+    let l = m.heap.list(&cells);
+    Ok(m.unify(args[0], l))
+}
+
 /// The loading table.
 pub const LOAD: &[Builtin] = &[
+    Builtin {
+        name: "$plunit_open",
+        arity: 1,
+        func: Det(plunit_open),
+        modes: "+atom",
+        doc: "Internal: test clauses loaded from now on belong to the unit.",
+        iso: false,
+    },
+    Builtin {
+        name: "$plunit_close",
+        arity: 1,
+        func: Det(plunit_close),
+        modes: "+atom",
+        doc: "Internal: close the open plunit unit.",
+        iso: false,
+    },
+    Builtin {
+        name: "prolog_load_context",
+        arity: 2,
+        func: crate::machine::database::NativeFn::NonDet(prolog_load_context),
+        modes: "?atom, ?term",
+        doc: "While a file loads: its source, file, directory, module and dialect.",
+        iso: false,
+    },
+    Builtin {
+        name: "$loaded_files",
+        arity: 1,
+        func: Det(loaded_files),
+        modes: "-list",
+        doc: "The files loaded so far (source_file/1).",
+        iso: false,
+    },
+    Builtin {
+        name: "$pred_files",
+        arity: 1,
+        func: Det(pred_files),
+        modes: "-list",
+        doc: "Head-File for every predicate loaded from a file (source_file/2).",
+        iso: false,
+    },
     Builtin {
         name: "consult",
         arity: 1,
@@ -603,17 +867,17 @@ pub const LOAD: &[Builtin] = &[
     Builtin {
         name: "use_module",
         arity: 1,
-        func: Det(ignore_decl),
+        func: Det(use_module),
         modes: "+file",
-        doc: "Accepted: library modules are always loaded.",
+        doc: "Load a file once; a built-in library (lists, apply, ...) is always loaded.",
         iso: false,
     },
     Builtin {
         name: "use_module",
         arity: 2,
-        func: Det(ignore_decl),
+        func: Det(use_module),
         modes: "+file, +list",
-        doc: "Accepted: library modules are always loaded.",
+        doc: "Load a file once (all of it: envision has one module); a built-in library is always loaded.",
         iso: false,
     },
     Builtin {

@@ -1,11 +1,13 @@
 //! The builtin predicates, one table per file grouped as ISO 13211-1 groups
 //! them, plus the prelude written in Prolog (`prelude/*.pl`, embedded).
 
+pub mod args;
 pub mod arith;
 pub mod arith_preds;
 pub mod atoms;
 pub mod control;
 pub mod database;
+pub mod files;
 pub mod format;
 pub mod io;
 pub mod load;
@@ -32,6 +34,7 @@ pub fn register_all(db: &Database) {
     db.register(io::IO);
     db.register(numbers::NUMBERS);
     db.register(arith_preds::ARITH);
+    db.register(files::FILES);
 }
 
 /// The prelude: library predicates written in Prolog, consulted into every
@@ -62,6 +65,30 @@ pub const PRELUDE: &[(&str, &str)] = &[
         include_str!("../../../prelude/system.pl"),
     ),
     ("prelude/io.pl", include_str!("../../../prelude/io.pl")),
+    (
+        "prelude/solution_sequences.pl",
+        include_str!("../../../prelude/solution_sequences.pl"),
+    ),
+    (
+        "prelude/statistics.pl",
+        include_str!("../../../prelude/statistics.pl"),
+    ),
+    (
+        "prelude/options.pl",
+        include_str!("../../../prelude/options.pl"),
+    ),
+    (
+        "prelude/debug.pl",
+        include_str!("../../../prelude/debug.pl"),
+    ),
+    (
+        "prelude/readutil.pl",
+        include_str!("../../../prelude/readutil.pl"),
+    ),
+    (
+        "prelude/plunit.pl",
+        include_str!("../../../prelude/plunit.pl"),
+    ),
 ];
 
 /// Write text to the current output stream.

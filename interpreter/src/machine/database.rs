@@ -453,6 +453,9 @@ pub struct Database {
     /// prelude consulted as library, the world library's too), by file
     /// name: `help/1` reads their `%%` doc comments.
     pub library_sources: Mutex<Vec<(String, String)>>,
+    /// The file each user predicate was loaded from (the last load that
+    /// defined it), for `source_file/2`.
+    pub pred_files: Mutex<rustc_hash::FxHashMap<(Atom, u32), String>>,
 }
 
 impl Default for Database {
@@ -472,6 +475,7 @@ impl Database {
             generation: AtomicU64::new(0),
             loaded_files: Mutex::new(Vec::new()),
             library_sources: Mutex::new(Vec::new()),
+            pred_files: Mutex::new(Default::default()),
         }
     }
 

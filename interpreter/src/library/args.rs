@@ -1,0 +1,99 @@
+//! Argument readers shared by the builtin tables: how a native turns a cell
+//! into the Rust value it needs, with the ISO error for every other cell.
+//!
+//! Every builtin file used to carry its own copy of these (`text_of`,
+//! `list_items`, `int_arg`, ...), each with slightly different errors; a
+//! native that reads its arguments here raises the same error for the same
+//! mistake as every other. They are public so that the world library can
+//! read its arguments the same way.
+
+use crate::machine::error::{PResult, PrologError};
+use crate::machine::Machine;
+use crate::term::{atoms, Cell, Store};
+
+/// The text of an atom, string, number, code list or character list
+/// (SWI-Prolog's "text"): a variable (or a partial list) is an
+/// instantiation error, anything else `type_error(text, X)`.
+pub fn text(m: &Machine, c: Cell) -> PResult<String> {
+    let c = m.deref(c);
+    match c {
+        Cell::Ref(_) => Err(PrologError::Instantiation),
+        Cell::Atom(atoms::NIL) => Ok("[]".to_string()),
+        Cell::Atom(a) => Ok(a.name().to_string()),
+        Cell::Str(i) => Ok(m.heap.string(i).to_string()),
+        Cell::Int(n) => Ok(n.to_string()),
+        Cell::Big(i) => Ok(m.heap.big(i).to_string()),
+        Cell::Flt(f) => {
+            let mut s = String::new();
+            crate::term::write::format_float(f, &mut s);
+            Ok(s)
+        }
+        Cell::Lst(_) => {
+            let mut s = String::new();
+            let mut l = c;
+            while let Cell::Lst(a) = l {
+                match m.deref(m.heap.cell(a)) {
+                    Cell::Ref(_) => return Err(PrologError::Instantiation),
+                    Cell::Int(n) => match u32::try_from(n).ok().and_then(char::from_u32) {
+                        Some(ch) => s.push(ch),
+                        None => return Err(PrologError::type_err("text", c)),
+                    },
+                    Cell::Atom(x) if x.name().chars().count() == 1 => s.push_str(x.name()),
+                    _ => return Err(PrologError::type_err("text", c)),
+                }
+                l = m.deref(m.heap.cell(a + 1));
+            }
+            match l {
+                Cell::Atom(atoms::NIL) => Ok(s),
+                Cell::Ref(_) => Err(PrologError::Instantiation),
+                _ => Err(PrologError::type_err("text", c)),
+            }
+        }
+        _ => Err(PrologError::type_err("text", c)),
+    }
+}
+
+/// The elements of a proper list: a partial list is an instantiation
+/// error, anything else `type_error(list, X)`.
+pub fn list_items(m: &Machine, l: Cell) -> PResult<Vec<Cell>> {
+    let l0 = m.deref(l);
+    let mut out = Vec::new();
+    let mut l = l0;
+    loop {
+        match l {
+            Cell::Lst(a) => {
+                out.push(m.heap.cell(a));
+                l = m.deref(m.heap.cell(a + 1));
+            }
+            Cell::Atom(atoms::NIL) => return Ok(out),
+            Cell::Ref(_) => return Err(PrologError::Instantiation),
+            _ => return Err(PrologError::type_err("list", l0)),
+        }
+    }
+}
+
+/// A small integer: a variable is an instantiation error, a non-integer
+/// `type_error(integer, X)`, an integer beyond 64 bits
+/// `representation_error(max_integer)`.
+pub fn int(m: &Machine, c: Cell) -> PResult<i64> {
+    match m.deref(c) {
+        Cell::Int(n) => Ok(n),
+        Cell::Big(_) => Err(PrologError::representation_err("max_integer")),
+        Cell::Ref(_) => Err(PrologError::Instantiation),
+        c => Err(PrologError::type_err("integer", c)),
+    }
+}
+
+/// `Some(text)` when the argument is bound (as [`text`]), `None` when it
+/// is a variable: for arguments that are either given or computed.
+pub fn opt_text(m: &Machine, c: Cell) -> PResult<Option<String>> {
+    match m.deref(c) {
+        Cell::Ref(_) => Ok(None),
+        _ => text(m, c).map(Some),
+    }
+}
+
+/// The atom named `s`, as a cell.
+pub fn atom(s: &str) -> Cell {
+    Cell::Atom(crate::term::Atom::new(s))
+}
