@@ -265,3 +265,41 @@ aggregate_all(Template, Goal, Result) :-
         W1 = W0
     ),
     '$bags_min_witness'(T, M1, W1, M, Wm).
+
+%% aggregate(+Template, :Goal, -Result)
+%  As aggregate_all/3 (count, sum(E), max(E), min(E), max(E, W),
+%  min(E, W), bag(E), set(E)), but one Result per binding of Goal's free
+%  variables, as bagof/3 groups them; fails when Goal has no solution.
+aggregate(count, G, C) :- !,
+    bagof(x, G, L),
+    length(L, C).
+aggregate(sum(E), G, S) :- !,
+    bagof(E, G, L),
+    sum_list(L, S).
+aggregate(max(E), G, M) :- !,
+    bagof(E, G, L),
+    max_list(L, M).
+aggregate(min(E), G, M) :- !,
+    bagof(E, G, L),
+    min_list(L, M).
+aggregate(max(E, W), G, max(M, MW)) :- !,
+    bagof(E-W, G, L),
+    '$aggr_best'(L, >, M, MW).
+aggregate(min(E, W), G, min(M, MW)) :- !,
+    bagof(E-W, G, L),
+    '$aggr_best'(L, <, M, MW).
+aggregate(bag(E), G, L) :- !,
+    bagof(E, G, L).
+aggregate(set(E), G, S) :- !,
+    setof(E, G, S).
+aggregate(T, _, _) :-
+    throw(error(domain_error(aggregate_spec, T), aggregate/3)).
+
+'$aggr_best'([E-W|T], Cmp, M, MW) :-
+    '$aggr_best'(T, Cmp, E, W, M, MW).
+'$aggr_best'([], _, M, MW, M, MW).
+'$aggr_best'([E-W|T], Cmp, M0, W0, M, MW) :-
+    (   call(Cmp, E, M0)
+    ->  '$aggr_best'(T, Cmp, E, W, M, MW)
+    ;   '$aggr_best'(T, Cmp, M0, W0, M, MW)
+    ).

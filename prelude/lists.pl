@@ -1037,3 +1037,12 @@ ord_symdiff([H1|T1], Set2, Difference) :-
     ord_symdiff(T1, T2, Difference).
 '$ord_symdiff'(>, H1, T1, H2, Set2, [H2|Difference]) :-
     '$ord_symdiff'(Set2, H1, T1, Difference).
+
+%% subseq(?List, ?Sub, ?Complement)
+%  Sub and Complement are the elements of List, each in List's order,
+%  split between them (SWI-Prolog's library(lists)).
+subseq([], [], []).
+subseq([H|T0], T1, [H|C]) :-
+    subseq(T0, T1, C).
+subseq([H|T0], [H|T1], C) :-
+    subseq(T0, T1, C).

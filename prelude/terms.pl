@@ -53,11 +53,58 @@ sub_term(X, Term) :-
     sub_term(X, A).
 
 %% occurrences_of_term(@Sub, @Term, ?Count)
-%  Count is the number of subterms of Term that are variants of Sub.
+%  Count is the number of subterms of Term that unify with Sub.
 occurrences_of_term(Sub, Term, Count) :-
-    aggregate_all(count, ( sub_term(S, Term), S =@= Sub ), Count).
+    aggregate_all(count, ( sub_term(S, Term), \+ \+ S = Sub ), Count).
+
+%% contains_term(+Sub, +Term)
+%  Some subterm of Term unifies with Sub (the first one is bound).
+contains_term(X, Term) :-
+    sub_term(X, Term),
+    !.
+
+%% contains_var(+Var, +Term)
+%  Var (a variable) occurs in Term.
+contains_var(V, Term) :-
+    sub_term(S, Term),
+    S == V,
+    !.
+
+%% free_of_term(+Sub, +Term)
+%  No subterm of Term unifies with Sub.
+free_of_term(Sub, Term) :-
+    \+ contains_term(Sub, Term).
+
+%% free_of_var(+Var, +Term)
+%  Var does not occur in Term.
+free_of_var(V, Term) :-
+    \+ contains_var(V, Term).
+
+%% sub_var(+Var, +Term)
+%  Var occurs in Term, once for every occurrence.
+sub_var(V, Term) :-
+    sub_term(S, Term),
+    S == V.
 
 %% occurrences_of_var(@Var, @Term, ?Count)
 %  Count is the number of times the variable Var occurs in Term.
 occurrences_of_var(V, Term, Count) :-
     aggregate_all(count, ( sub_term(S, Term), S == V ), Count).
+
+%% =@=(@A, @B)
+%  A and B are variants: equal up to a consistent renaming of their
+%  variables (f(X, Y) =@= f(Y, X), but not f(X, X) =@= f(X, Y)).
+A =@= B :-
+    \+ \+ '$variant'(A, B).
+
+'$variant'(A, B) :-
+    copy_term(A, A1),
+    copy_term(B, B1),
+    numbervars(A1, 0, N),
+    numbervars(B1, 0, N),
+    A1 == B1.
+
+%% \=@=(@A, @B)
+%  A and B are not variants.
+A \=@= B :-
+    \+ A =@= B.

@@ -109,8 +109,9 @@ pub const LIBRARIES: &[&str] = &[
     "yall",
 ];
 
-/// The text of `Name` in `library(Name)`: an atom, or a path written with
-/// `/` (`library(dcg/basics)`).
+/// The text of `Name` in `library(Name)`, or of a file name written as a
+/// term: an atom, or a path written with `/` (`library(dcg/basics)`,
+/// `kb/grasps`).
 fn library_name(m: &Machine, c: Cell) -> Option<String> {
     let mut parts = Vec::new();
     let mut work = vec![c];
@@ -149,7 +150,11 @@ fn spec_text(m: &Machine, c: Cell) -> PResult<Option<String>> {
                     };
                 }
             }
-            Err(PrologError::domain_err("source_sink", c))
+            // A path written as a term: `load_modules/helpers`.
+            match library_name(m, c) {
+                Some(p) => Ok(Some(p)),
+                None => Err(PrologError::domain_err("source_sink", c)),
+            }
         }
         c => Err(PrologError::domain_err("source_sink", c)),
     }
