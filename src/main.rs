@@ -3,8 +3,8 @@
 //! the prelude and the user's files, and runs goals or the toplevel with
 //! SWI-Prolog's command-line conventions.
 
+use envision_builtins::embed;
 use envision_interpreter::library::load::{self, LoadState};
-use envision_interpreter::machine::copy;
 use envision_interpreter::toplevel::{self, Exit};
 use envision_interpreter::{Database, Machine, PrologError};
 use std::sync::Arc;
@@ -64,16 +64,7 @@ fn parse_args() -> Result<Args, String> {
 
 /// Run a goal given as text; `Ok(true)` on success.
 fn run_goal_text(m: &mut Machine, text: &str) -> Result<bool, PrologError> {
-    let ops = m.db.ops.read().unwrap_or_else(|e| e.into_inner()).clone();
-    let flags = m.db.read_flags();
-    let src = format!("{text} .");
-    let mut rd = envision_interpreter::reader::Reader::new(&src);
-    let rt = match rd.next_term(&ops, &flags) {
-        Ok(Some(rt)) => rt,
-        _ => return Err(PrologError::Syntax(format!("cannot read goal: {text}"))),
-    };
-    let mut vars = Vec::new();
-    let g = copy::materialize(&mut m.heap, &rt.term, &mut vars);
+    let (g, _) = embed::read_goal(m, text)?;
     m.solve_once(g)
 }
 
@@ -83,13 +74,8 @@ fn exit_with(m: &mut Machine, code: i32) -> ! {
 }
 
 fn main() {
-    // Mesa's Vulkan and EGL loaders complain on stderr ("XDG_RUNTIME_DIR is
-    // invalid or not set") when opening the GPU renderer on a machine
-    // without a desktop session. They need only a folder; give them the
-    // temporary one, here, while the process has a single thread.
-    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
-        std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir());
-    }
+    // Here, while the process has a single thread.
+    envision_builtins::seeing::gpu::quiet_mesa_loaders();
     let args = match parse_args() {
         Ok(a) => a,
         Err(e) => {
@@ -97,9 +83,7 @@ fn main() {
             std::process::exit(2);
         }
     };
-    let db = Arc::new(Database::new());
-    envision_interpreter::library::register_all(&db);
-    envision_builtins::register(&db);
+    let db = embed::database();
     // Deep recursion lives on the machine's own stacks, but give the main
     // thread room for the library's native code.
     let child = std::thread::Builder::new()
@@ -113,18 +97,13 @@ fn main() {
 
 fn run(db: Arc<Database>, args: Args) {
     let mut m = Machine::new(db);
-    if let Err(e) = load::load_prelude(&mut m).and_then(|_| envision_builtins::load_prelude(&mut m))
-    {
+    if let Err(e) = embed::load_preludes(&mut m) {
         toplevel::print_error(&mut m, &e);
         exit_with(&mut m, 70);
     }
     for f in &args.files {
-        let path = std::path::PathBuf::from(f);
-        let path = if path.is_file() || path.extension().is_some() {
-            path
-        } else {
-            std::path::PathBuf::from(format!("{f}.pl"))
-        };
+        // Found as consult/1 finds a file: as given, else with `.pl`.
+        let path = load::resolve(&mut m, f);
         if !path.is_file() {
             eprintln!("ERROR: source_sink `{f}' does not exist");
             exit_with(&mut m, 1);
@@ -145,7 +124,7 @@ fn run(db: Arc<Database>, args: Args) {
     }
     if let Some(g) = m.ext::<LoadState>().main_goal.take() {
         let mut vars = Vec::new();
-        let goal = copy::materialize(&mut m.heap, &g, &mut vars);
+        let goal = envision_interpreter::machine::copy::materialize(&mut m.heap, &g, &mut vars);
         let code = match m.solve_once(goal) {
             Ok(true) => 0,
             Ok(false) => {

@@ -10,6 +10,8 @@
 
 mod common;
 
+#[path = "../tests/common/mod.rs"]
+mod support;
 use criterion::{criterion_group, criterion_main, Criterion};
 use envision_builtins::embed::engine;
 use envision_builtins::seeing::camera::{looking_at, Camera};
@@ -28,11 +30,11 @@ use std::hint::black_box;
 use std::path::PathBuf;
 
 fn data() -> Option<PathBuf> {
-    envision_builtins::embed::shared_data()
+    support::find_shared_data()
 }
 
 fn run(m: &mut Machine, g: &str) {
-    envision_builtins::embed::assert_holds(m, g)
+    support::assert_holds(m, g)
 }
 
 fn scene(m: &mut Machine) -> Scene {
@@ -127,9 +129,7 @@ fn describe(name: &str, s: &Scene, r: &mut GpuRenderer, cam: &Camera) {
 }
 
 fn benches(c: &mut Criterion) {
-    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
-        std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir());
-    }
+    envision_builtins::seeing::gpu::quiet_mesa_loaders();
     let t = std::time::Instant::now();
     let mut r = match GpuRenderer::new() {
         Ok(r) => r,

@@ -6,6 +6,8 @@
 //! `blocking/3`; `look_at/2`; and `poses_for_reaching/3` to its first
 //! valid pose.
 
+#[path = "../tests/common/mod.rs"]
+mod support;
 use criterion::{criterion_group, criterion_main, Criterion};
 use envision_builtins::embed::{engine, holds};
 use envision_builtins::pose::Pose;
@@ -18,7 +20,7 @@ use rapier3d::glamx::{DQuat, DVec3};
 use std::hint::black_box;
 
 fn run(m: &mut Machine, g: &str) {
-    envision_builtins::embed::assert_holds(m, g)
+    support::assert_holds(m, g)
 }
 
 /// The kitchen, the PR2 facing the table at (1.2, 0.25), a cup at

@@ -5,6 +5,8 @@
 //! same through Prolog, and full renders of the kitchen
 //! and of 50 objects. The scene is the repository's kb/kitchen.pl.
 
+#[path = "../tests/common/mod.rs"]
+mod support;
 use criterion::{criterion_group, criterion_main, Criterion};
 use envision_builtins::embed::{engine, holds};
 use envision_builtins::seeing::camera::{looking_at, Camera};
@@ -20,7 +22,7 @@ use std::hint::black_box;
 use std::path::PathBuf;
 
 fn run(m: &mut Machine, g: &str) {
-    envision_builtins::embed::assert_holds(m, g)
+    support::assert_holds(m, g)
 }
 
 fn kitchen() -> Machine {

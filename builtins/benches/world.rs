@@ -7,6 +7,8 @@
 
 mod common;
 
+#[path = "../tests/common/mod.rs"]
+mod support;
 use criterion::{criterion_group, criterion_main, Criterion};
 use envision_builtins::embed::{engine, holds};
 use envision_builtins::world::snapshots::WorldState;
@@ -17,11 +19,11 @@ use std::hint::black_box;
 use std::path::PathBuf;
 
 fn data() -> Option<PathBuf> {
-    envision_builtins::embed::shared_data()
+    support::find_shared_data()
 }
 
 fn run(m: &mut Machine, g: &str) {
-    envision_builtins::embed::assert_holds(m, g)
+    support::assert_holds(m, g)
 }
 
 /// A static table and 20 objects resting on it in a grid (boxes and

@@ -5,13 +5,13 @@
 % Camera: a pose (the optical frame), a robot (its camera link) or
 % link(Model, Link). W unbound: the current world.
 
-% camera_link(Robot, Link) facts, where a KB gives them, name the link
-% whose frame is Robot's camera (an optical frame: z forward, x right, y
-% down). The predicate belongs to the KB (it is not declared here, so that
-% it stays out of a user's listing/0 and current_predicate/1); without a
-% fact, a robot's camera is the first of wide_stereo_optical_frame,
-% head_mount_kinect_rgb_optical_frame, narrow_stereo_optical_frame it has,
-% else a link named *_optical_frame.
+% A robot's camera is the link of the KB's camera_link(Robot, Link) fact,
+% else the optical frame of its robot_camera(Robot, BaseLink, OpticalFrame)
+% fact: the same frame look_at/2 points. These belong to the KB (they are
+% not declared here, so that they stay out of a user's listing/0 and
+% current_predicate/1). Without a fact, a robot's camera is the first of
+% wide_stereo_optical_frame, head_mount_kinect_rgb_optical_frame,
+% narrow_stereo_optical_frame it has, else a link named *_optical_frame.
 
 %% visible(?W, +Camera, ?O)
 % O's visibility fraction from Camera is at least visibility_threshold

@@ -5,8 +5,10 @@
 //! the engine's `ext` map. `world/` holds the data (objects, shapes, URDF
 //! models, meshes, world snapshots), `geometry.rs` the parry queries
 //! (contact, support, free space), `physics.rs` the rapier runs (stable,
-//! simulate), `terms.rs` the contract's terms, `predicates.rs` the table,
-//! and `prelude/world.pl` the relations written in Prolog.
+//! simulate), `terms.rs` the contract's terms, `kb.rs` the one reader of
+//! the KB's facts (aliases, package paths, cameras, arms, grasps),
+//! `predicates.rs` the table, and `prelude/world.pl` the relations written
+//! in Prolog.
 #![warn(missing_docs)]
 
 /// A deterministic native's table entry (`Builtin` with `Det`), for the
@@ -27,6 +29,7 @@ macro_rules! det {
 
 pub mod embed;
 pub mod geometry;
+pub mod kb;
 pub mod kinematics;
 pub mod physics;
 pub mod pose;

@@ -65,16 +65,9 @@ pub(crate) fn warn(m: &mut Machine, msg: &str) {
 /// Package roots: `urdf_package_path/1` facts, then `ENVISION_PACKAGE_PATH`.
 fn package_roots(m: &mut Machine) -> Vec<PathBuf> {
     let mut out = Vec::new();
-    if let Some(p) = m.db.lookup(Atom::new("urdf_package_path"), 1) {
-        for c in p.clauses.load().iter() {
-            let t = &c.term;
-            if let Some((_, 1, a)) = t.functor_of(t.cells[0]) {
-                match t.deref(t.cell(a)) {
-                    Cell::Atom(x) => out.push(PathBuf::from(x.name())),
-                    Cell::Str(s) => out.push(PathBuf::from(t.string(s))),
-                    _ => {}
-                }
-            }
+    for f in crate::kb::facts(m, "urdf_package_path", 1) {
+        if let Some(x) = f.text(0) {
+            out.push(PathBuf::from(x));
         }
     }
     if let Ok(v) = std::env::var("ENVISION_PACKAGE_PATH") {
@@ -666,7 +659,17 @@ fn world_copy(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
 /// `assert_pose/2` (the poses it wrote are restored).
 fn simulate(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     let w = terms::world(m, args[0])?;
-    let secs = terms::non_negative(m, args[1])?;
+    simulate_in(m, w, args[1])
+}
+
+/// `simulate(+Seconds)`: in the current world.
+fn simulate1(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
+    let w = ws(m).current;
+    simulate_in(m, w, args[0])
+}
+
+fn simulate_in(m: &mut Machine, w: usize, secs: Cell) -> PResult<bool> {
+    let secs = terms::non_negative(m, secs)?;
     let moved = physics::run(&ws(m).worlds[w], secs, None);
     let world = &mut ws(m).worlds[w];
     let mut undo = Vec::with_capacity(moved.len());
@@ -996,8 +999,14 @@ fn set_physics_flag(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
             let fov = terms::positive(m, m.heap.cell(a + 2))?;
             let near = terms::positive(m, m.heap.cell(a + 3))?;
             let far = terms::positive(m, m.heap.cell(a + 4))?;
-            // At most 16384 pixels a side: an image is allocated per render.
-            if fov >= std::f64::consts::PI || far <= near || ints.iter().any(|&n| n > 16384) {
+            // An image (ids and depths, 8 bytes a pixel) is allocated per
+            // render: beyond MAX_CAMERA_SIDE a side or MAX_CAMERA_PIXELS in
+            // all (8K UHD) a camera is no camera a robot has.
+            if fov >= std::f64::consts::PI
+                || far <= near
+                || ints.iter().any(|&n| n > MAX_CAMERA_SIDE)
+                || ints[0] * ints[1] > MAX_CAMERA_PIXELS
+            {
                 return Err(bad());
             }
             ws(m).flags.camera = (ints[0], ints[1], fov, near, far);
@@ -1006,6 +1015,12 @@ fn set_physics_flag(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     }
     Ok(true)
 }
+
+/// The widest or tallest image the `camera` flag accepts, pixels.
+pub const MAX_CAMERA_SIDE: i64 = 8192;
+
+/// The most pixels the `camera` flag accepts (8K UHD is 7680 x 4320).
+pub const MAX_CAMERA_PIXELS: i64 = 1 << 25;
 
 /// `'$physics_flags'(?Name, -Pairs)`.
 fn physics_flags(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
@@ -1190,6 +1205,13 @@ pub const WORLD_PREDICATES: &[Builtin] = &[
         simulate,
         "+world, +number",
         "Run the physics of a world forward; undone on backtracking."
+    ),
+    det!(
+        "simulate",
+        1,
+        simulate1,
+        "+number",
+        "simulate/2 in the current world."
     ),
     det!(
         "$contacts",

@@ -229,8 +229,9 @@ pub fn world(m: &mut Machine, c: Cell) -> PResult<usize> {
 
 /// An object or model by name, else through the KB's `alias(Short, Ref)`
 /// facts (predicates.md section 1: `alias(counter, link(kitchen,
-/// kitchen_island_surface))`). An alias may name another alias, up to a few
-/// steps (a cycle is then just unknown).
+/// kitchen_island_surface))`), read as a call would see them now
+/// ([`crate::kb`]). An alias may name another alias, up to a few steps (a
+/// cycle is then just unknown).
 fn named(m: &Machine, w: &World, a: Atom) -> Option<Target> {
     let mut a = a;
     for _ in 0..8 {
@@ -240,35 +241,16 @@ fn named(m: &Machine, w: &World, a: Atom) -> Option<Target> {
         if let Some(k) = w.find_model(a) {
             return Some(Target::Model(k));
         }
-        let p = m.db.lookup(Atom::new("alias"), 2)?;
-        let clauses = p.clauses.load();
         let mut next = None;
-        for cl in clauses.iter() {
-            let t = &cl.term;
-            let Some((f, 2, b)) = t.functor_of(t.cells[0]) else {
-                continue;
-            };
-            if f.name() != "alias" || t.deref(t.cell(b)) != Cell::Atom(a) {
-                continue;
+        for f in crate::kb::facts_about(m, "alias", 2, a) {
+            if let Some(x) = f.atom(1) {
+                next = Some(x);
+                break;
             }
-            match t.deref(t.cell(b + 1)) {
-                Cell::Atom(x) => {
-                    next = Some(x);
-                    break;
-                }
-                r => {
-                    if let Some((g, 2, c)) = t.functor_of(r) {
-                        if let (Cell::Atom(mn), Cell::Atom(ln)) =
-                            (t.deref(t.cell(c)), t.deref(t.cell(c + 1)))
-                        {
-                            if g.name() == "link" {
-                                let k = w.find_model(mn)?;
-                                let l = *w.models[k].def.link_index.get(&ln)?;
-                                return Some(Target::Link(k, l));
-                            }
-                        }
-                    }
-                }
+            if let Some((mn, ln)) = f.link(1) {
+                let k = w.find_model(mn)?;
+                let l = *w.models[k].def.link_index.get(&ln)?;
+                return Some(Target::Link(k, l));
             }
         }
         a = next?;

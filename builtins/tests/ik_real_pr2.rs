@@ -5,6 +5,8 @@
 //! and checked on the other. When the data folder is absent every test
 //! here says "skipped" and passes without checking.
 
+mod common;
+
 use envision_builtins::kinematics::chain::Chain;
 use envision_builtins::kinematics::head::{point_at, pointing_error, POINT_TOL};
 use envision_builtins::kinematics::ik::{solve, IkMode, IkOptions};
@@ -18,7 +20,7 @@ use std::path::PathBuf;
 use std::sync::{Arc, OnceLock};
 
 fn data() -> Option<PathBuf> {
-    envision_builtins::embed::shared_data()
+    common::shared_data(file!())
 }
 
 /// The real PR2, loaded once for all tests (its meshes take a while).
@@ -44,8 +46,6 @@ macro_rules! need_real {
         match real() {
             Some(d) => d,
             None => {
-                use std::io::Write;
-                let _ = writeln!(std::io::stderr(), "skipped: ../shared/data absent");
                 return;
             }
         }

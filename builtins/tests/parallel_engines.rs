@@ -4,6 +4,8 @@
 //! and ask the same seeded questions of seeing and reaching must give the
 //! answers one engine gives alone, whichever renderer `auto` picks.
 
+mod common;
+
 use envision_builtins::embed::{engine, query};
 use envision_interpreter::Machine;
 use std::path::PathBuf;
@@ -12,7 +14,7 @@ use std::path::PathBuf;
 fn kitchen() -> Machine {
     let mut m = engine().expect("engine");
     let kb = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../kb/kitchen.pl");
-    envision_builtins::embed::assert_holds(&mut m, &format!("consult('{}')", kb.display()));
+    common::assert_holds(&mut m, &format!("consult('{}')", kb.display()));
     m
 }
 
@@ -42,7 +44,7 @@ fn session(m: &mut Machine, renderer: &str) -> Vec<Option<f64>> {
             &["V"],
         ),
     ];
-    envision_builtins::embed::assert_holds(m, &format!("set_physics_flag(renderer, {renderer})"));
+    common::assert_holds(m, &format!("set_physics_flag(renderer, {renderer})"));
     let mut out = Vec::new();
     for (g, want) in goals {
         match query(m, g, want) {
@@ -56,9 +58,7 @@ fn session(m: &mut Machine, renderer: &str) -> Vec<Option<f64>> {
 #[test]
 fn four_engines_in_threads_answer_as_one_alone() {
     // Mesa's loaders want a runtime folder when `auto` opens the GPU.
-    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
-        std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir());
-    }
+    envision_builtins::seeing::gpu::quiet_mesa_loaders();
     for renderer in ["cpu", "auto"] {
         let alone = session(&mut kitchen(), renderer);
         assert!(alone.iter().all(|v| v.is_some()), "{alone:?}");

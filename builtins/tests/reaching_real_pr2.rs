@@ -7,12 +7,14 @@
 //! kinematics tests' (ik_real_pr2.rs). Without the data folder the test
 //! says "skipped" and passes without checking.
 
+mod common;
+
 use envision_builtins::embed::{engine, holds};
 use envision_interpreter::Machine;
 use std::path::PathBuf;
 
 fn data() -> Option<PathBuf> {
-    envision_builtins::embed::shared_data()
+    common::shared_data(file!())
 }
 
 /// An engine with kb/grasps.pl, a robot loaded from `urdf` as `pr2` facing
@@ -58,8 +60,6 @@ fn arms(m: &mut Machine) -> Vec<u32> {
 #[test]
 fn real_pr2_reaches_what_the_kb_pr2_reaches() {
     let Some(d) = data() else {
-        use std::io::Write;
-        let _ = writeln!(std::io::stderr(), "skipped: ../shared/data absent");
         return;
     };
     std::env::set_var("ENVISION_PACKAGE_PATH", d.join("packages"));

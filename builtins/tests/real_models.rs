@@ -3,12 +3,14 @@
 //! `ENVISION_DATA` or at `../shared/data` from the repository root; when it
 //! is absent every test here says "skipped" and passes without checking.
 
+mod common;
+
 use envision_builtins::embed::{engine, holds, query};
 use envision_interpreter::Machine;
 use std::path::PathBuf;
 
 fn data() -> Option<PathBuf> {
-    envision_builtins::embed::shared_data()
+    common::shared_data(file!())
 }
 
 macro_rules! need_data {
@@ -16,10 +18,6 @@ macro_rules! need_data {
         match data() {
             Some(d) => d,
             None => {
-                // Straight to the process's stderr: libtest captures
-                // `println!`, and a skip must be visible.
-                use std::io::Write;
-                let _ = writeln!(std::io::stderr(), "skipped: ../shared/data absent");
                 return;
             }
         }

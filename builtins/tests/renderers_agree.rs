@@ -30,6 +30,8 @@
 //! With no GPU adapter at all (no driver installed) the test says
 //! "skipped" and passes.
 
+mod common;
+
 use envision_builtins::embed::{engine, holds};
 use envision_builtins::pose::Pose;
 use envision_builtins::seeing::camera::{looking_at, Camera};
@@ -48,20 +50,7 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 fn gpu() -> Option<GpuRenderer> {
-    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
-        std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir());
-    }
-    match GpuRenderer::new() {
-        Ok(r) => {
-            eprintln!("GPU adapter: {}", r.adapter());
-            Some(r)
-        }
-        Err(e) => {
-            use std::io::Write;
-            let _ = writeln!(std::io::stderr(), "skipped: {e}");
-            None
-        }
-    }
+    common::gpu(file!())
 }
 
 /// The brute-force reference renderer.
@@ -441,7 +430,7 @@ fn gpu_and_cpu_count_the_same_pixels_in_the_kitchen() {
 }
 
 fn data() -> Option<PathBuf> {
-    envision_builtins::embed::shared_data()
+    common::shared_data(file!())
 }
 
 /// The real models: the IAI kitchen and the PR2 with their meshes, CRAM's
@@ -449,8 +438,6 @@ fn data() -> Option<PathBuf> {
 #[test]
 fn gpu_and_cpu_agree_on_the_real_kitchen_and_pr2() {
     let Some(d) = data() else {
-        use std::io::Write;
-        let _ = writeln!(std::io::stderr(), "skipped: ../shared/data absent");
         return;
     };
     let Some(mut g) = gpu() else { return };

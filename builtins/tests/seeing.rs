@@ -3,6 +3,8 @@
 //! camera never sees the inside of its own head, and queries against one
 //! world state share one full render.
 
+mod common;
+
 use envision_builtins::embed::engine;
 use envision_builtins::seeing::camera::Camera;
 use envision_builtins::seeing::raycast::CpuRenderer;
@@ -15,11 +17,11 @@ use envision_interpreter::Machine;
 use std::path::PathBuf;
 
 fn data() -> Option<PathBuf> {
-    envision_builtins::embed::shared_data()
+    common::shared_data(file!())
 }
 
 fn run(m: &mut Machine, g: &str) {
-    envision_builtins::embed::assert_holds(m, g)
+    common::assert_holds(m, g)
 }
 
 fn kitchen() -> Machine {
@@ -116,8 +118,6 @@ fn the_kb_pr2_never_sees_its_own_head() {
 #[test]
 fn the_real_pr2_camera_clears_its_head_with_the_near_plane() {
     let Some(d) = data() else {
-        use std::io::Write;
-        let _ = writeln!(std::io::stderr(), "skipped: ../shared/data absent");
         return;
     };
     std::env::set_var("ENVISION_PACKAGE_PATH", d.join("packages"));
@@ -191,18 +191,8 @@ fn border(img: &envision_builtins::seeing::image::IdImage, id: u32) -> usize {
 
 #[test]
 fn gpu_and_cpu_agree_within_border_pixels() {
-    use envision_builtins::seeing::gpu::GpuRenderer;
-    // Mesa's loaders want a runtime folder (the binary sets it likewise).
-    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
-        std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir());
-    }
-    let mut gpu = match GpuRenderer::new() {
-        Ok(g) => g,
-        Err(e) => {
-            use std::io::Write;
-            let _ = writeln!(std::io::stderr(), "skipped: no GPU renderer ({e})");
-            return;
-        }
+    let Some(mut gpu) = common::gpu("gpu_and_cpu_agree_within_border_pixels") else {
+        return;
     };
     let mut m = kitchen();
     run(&mut m, "set_joint_state(pr2, head_tilt_joint, 0.45)");

@@ -1,7 +1,8 @@
 //! Scenes shared by the criterion benches (`mod common;` in each bench
 //! that needs one; a folder, so that cargo does not take it for a bench).
 
-use envision_builtins::embed::{assert_holds as run, engine};
+use crate::support::assert_holds as run;
+use envision_builtins::embed::engine;
 use envision_interpreter::Machine;
 
 /// The IAI kitchen, the PR2 and 20 objects on the kitchen island.

@@ -15,6 +15,10 @@
 //! frame nearest to that bearing, so a front grasp of a milk carton meets
 //! the face the robot sees best. The pre-grasp is the grasp moved back
 //! along the approach (the tool frame's -x) by `PreGraspOffset` metres.
+//!
+//! A type the KB declares no grasp for gets grasps derived from its shape
+//! ([`derived`]), as PyCRAM reaches for an object with no grasp table at
+//! all: a KB that loads a robot without `kb/grasps.pl` still reaches.
 
 use crate::pose::Pose;
 use crate::world::shapes::Geometry;
@@ -41,6 +45,67 @@ impl Grasp {
         self.pose
             .compose(&Pose::from_xyz(-self.pre_offset, 0.0, 0.0))
     }
+}
+
+/// How wide the gripper opens, metres: the PR2's parallel gripper (its
+/// `l_gripper_joint` opens the pads about 9 cm apart). A derived side
+/// grasp needs the object narrower than this.
+pub const GRIPPER_OPENING: f64 = 0.09;
+
+/// How far back the pre-grasp of a derived grasp is, metres (as every
+/// grasp of `kb/grasps.pl`).
+pub const DERIVED_PRE_OFFSET: f64 = 0.1;
+
+/// How far below the top a derived top grasp holds, metres (at most half
+/// the height).
+pub const TOP_GRASP_DEPTH: f64 = 0.02;
+
+/// Grasps derived from a geometry where the KB declares none for its type:
+/// a single cylinder standing on z, or a single box, narrower than
+/// [`GRIPPER_OPENING`] across (a box: along both of its horizontal axes,
+/// since the grasp frame may turn by a quarter) gets `front`, `left_side`
+/// and `right_side` at mid-height (horizontal fingers, as the cup's in
+/// `kb/grasps.pl`); anything gets `top`, from straight above, the pads
+/// [`TOP_GRASP_DEPTH`] below its top. All on the object's vertical axis
+/// (its frame's origin), pre-grasps [`DERIVED_PRE_OFFSET`] back.
+pub fn derived(g: &Geometry) -> Vec<Grasp> {
+    let b = &g.local_box;
+    if b.is_empty() {
+        return Vec::new();
+    }
+    let mid = (b.min.z + b.max.z) / 2.0;
+    let mut out = Vec::new();
+    let narrow = match g.parts.as_slice() {
+        [p] => {
+            let (dx, dy) = (b.max.x - b.min.x, b.max.y - b.min.y);
+            let upright = (p.local.q * DVec3::Y).z.abs() > 1.0 - 1e-6;
+            match p.shape.shape_type() {
+                ShapeType::Cylinder => upright && dx < GRIPPER_OPENING,
+                ShapeType::Cuboid => dx < GRIPPER_OPENING && dy < GRIPPER_OPENING,
+                _ => false,
+            }
+        }
+        _ => false,
+    };
+    let grasp = |name: &str, t: DVec3, q: DQuat| Grasp {
+        name: Atom::new(name),
+        pose: Pose::new(t, q),
+        pre_offset: DERIVED_PRE_OFFSET,
+    };
+    if narrow {
+        let at = DVec3::new(0.0, 0.0, mid);
+        out.push(grasp("front", at, DQuat::IDENTITY));
+        out.push(grasp("left_side", at, DQuat::from_rotation_z(-FRAC_PI_2)));
+        out.push(grasp("right_side", at, DQuat::from_rotation_z(FRAC_PI_2)));
+    }
+    let depth = TOP_GRASP_DEPTH.min((b.max.z - b.min.z) / 2.0);
+    // Tool x (the approach) straight down: a quarter turn about y.
+    out.push(grasp(
+        "top",
+        DVec3::new(0.0, 0.0, b.max.z - depth),
+        DQuat::from_rotation_y(FRAC_PI_2),
+    ));
+    out
 }
 
 /// Is the geometry a body of revolution about its frame's z axis (one
@@ -138,6 +203,37 @@ mod tests {
         let x = f.q * DVec3::X;
         let box_y = w.objects[0].pose.q * DVec3::Y;
         assert!((x + box_y).length() < 1e-9);
+    }
+
+    fn geometry(spec: ShapeSpec) -> Geometry {
+        Geometry::new(vec![primitive_part(&spec, &Pose::IDENTITY).unwrap()])
+    }
+
+    fn names(gs: &[Grasp]) -> Vec<&str> {
+        gs.iter().map(|g| g.name.name()).collect()
+    }
+
+    #[test]
+    fn narrow_cylinders_and_boxes_get_side_grasps_anything_a_top_one() {
+        let cup = derived(&geometry(ShapeSpec::Cylinder(0.04, 0.1)));
+        assert_eq!(names(&cup), ["front", "left_side", "right_side", "top"]);
+        // At mid-height on the axis; the top grasp 2 cm below the rim,
+        // approaching straight down.
+        assert!(cup[0].pose.t.length() < 1e-6);
+        assert!((cup[3].pose.t - DVec3::new(0.0, 0.0, 0.03)).length() < 1e-6);
+        assert!((cup[3].pose.q * DVec3::X - DVec3::NEG_Z).length() < 1e-9);
+        let milk = derived(&geometry(ShapeSpec::Box(0.07, 0.07, 0.2)));
+        assert_eq!(names(&milk), ["front", "left_side", "right_side", "top"]);
+        // Too wide one way: a box can be turned a quarter to face the
+        // robot, so both horizontal sides must fit.
+        let cereal = derived(&geometry(ShapeSpec::Box(0.06, 0.19, 0.29)));
+        assert_eq!(names(&cereal), ["top"]);
+        let plate = derived(&geometry(ShapeSpec::Cylinder(0.12, 0.02)));
+        assert_eq!(names(&plate), ["top"]);
+        // Thin: the top grasp holds at half the height, not above it.
+        assert!((plate[0].pose.t.z - 0.0).abs() < 1e-6);
+        let ball = derived(&geometry(ShapeSpec::Sphere(0.03)));
+        assert_eq!(names(&ball), ["top"]);
     }
 
     #[test]

@@ -1,29 +1,32 @@
 //! The reaching predicates' natives (predicates.md sections 3 and 4):
-//! `'$reach_objects'`, `'$reachable'`, `'$blocking'`, `'$look_at'` and the
+//! `'$reach_objects'`, `'$reachable'`, `'$blockers'`, `'$look_at'` and the
 //! resumable samplers `'$poses_for_reaching'`, `'$poses_for_seeing'`.
 //!
-//! The public predicates are Prolog (`prelude/reaching.pl`): they gather
-//! the KB's grasps (`grasp/4`), arms (`robot_arm/4`) and camera
-//! (`robot_camera/3`) and pass them here as lists, so a KB changes them
-//! without touching Rust. Each native takes the public predicate's
+//! The public predicates are Prolog (`prelude/reaching.pl`) over these;
+//! the natives read the KB's grasps (`grasp/4`, else grasps derived from
+//! the object's shape), arms (`robot_arm/4`) and camera (`robot_camera/3`
+//! or `camera_link/2`, the one seeing uses) through [`crate::kb`], as
+//! every KB fact is read. Each native takes the public predicate's
 //! indicator as its last argument and names it in its errors.
 
+use crate::kb;
 use crate::kinematics::chain::{Chain, ChainError};
 use crate::kinematics::head;
 use crate::pose::Pose;
 use crate::predicates::{ctx, with_world_ref, ws};
-use crate::reaching::grasps::Grasp;
+use crate::reaching::grasps::{self, Grasp};
 use crate::reaching::reach::{self, Arm};
 use crate::reaching::stand;
 use crate::seeing::backend;
 use crate::seeing::camera::Camera;
+use crate::seeing::predicates::robot_camera;
 use crate::seeing::visibility::{self, SeeingCache};
 use crate::terms::{self, atom, num};
 use crate::world::snapshots::{PhysicsFlags, WorldState};
 use crate::world::{Target, World};
 use envision_interpreter::library::system::Rng;
-use envision_interpreter::library::type_check::list_items;
 use envision_interpreter::machine::database::NativeFn::{Det, NonDet};
+use envision_interpreter::term::write::{atom_needs_quotes, quote_atom};
 use envision_interpreter::{atoms, Atom, Builtin, Cell, Machine, PResult, PrologError, Store};
 use rapier3d::glamx::DVec3;
 use std::any::Any;
@@ -42,6 +45,11 @@ fn set_ctx(m: &mut Machine, c: Cell) {
     }
 }
 
+/// The public predicate `Name/Arity` of the running native, for messages.
+fn pred_name(m: &Machine) -> String {
+    format!("{}/{}", m.cur_pred.0.name(), m.cur_pred.1)
+}
+
 /// The robot argument: a model of world `w`.
 fn robot(m: &Machine, w: &World, c: Cell) -> PResult<usize> {
     match terms::target(m, w, c)? {
@@ -50,33 +58,40 @@ fn robot(m: &Machine, w: &World, c: Cell) -> PResult<usize> {
     }
 }
 
-/// The arguments of a compound `name(...)` of `n` arguments, or a type
-/// error naming `what`.
-fn args_of(m: &Machine, c: Cell, name: &str, n: u32, what: &str) -> PResult<Vec<Cell>> {
-    let t = m.deref(c);
-    match m.heap.functor_of(t) {
-        Some((f, k, a)) if k == n && f.name() == name => {
-            Ok((0..n).map(|i| m.heap.cell(a + i)).collect())
-        }
-        _ => match t {
-            Cell::Ref(_) => Err(PrologError::Instantiation),
-            _ => Err(PrologError::type_err(what, t)),
-        },
-    }
-}
+/// The PR2's arms, for a model without `robot_arm/4` facts.
+const DEFAULT_ARMS: &[(&str, &str, &str)] = &[
+    ("left", "torso_lift_link", "l_gripper_tool_frame"),
+    ("right", "torso_lift_link", "r_gripper_tool_frame"),
+];
 
-/// `[arm(Name, BaseLink, ToolFrame), ...]` as chains of model `robot`.
-fn arms(m: &mut Machine, w: &World, robot: usize, c: Cell) -> PResult<Vec<Arm>> {
+/// The arms of model `robot` as kinematic chains: the KB's
+/// `robot_arm(Robot, Arm, BaseLink, ToolFrame)` facts for its name
+/// ([`crate::kb`]), else [`DEFAULT_ARMS`].
+fn arms(m: &mut Machine, w: &World, robot: usize) -> PResult<Vec<Arm>> {
     let def = w.models[robot].def.clone();
+    let facts = kb::facts_about(m, "robot_arm", 4, w.models[robot].name);
+    let mut specs = Vec::new();
+    for f in &facts {
+        let c = f.to_heap(m);
+        let arg = |m: &Machine, i| kb::Fact::heap_arg(m, c, i);
+        specs.push((
+            atom(m, arg(m, 1))?,
+            atom(m, arg(m, 2))?,
+            atom(m, arg(m, 3))?,
+            c,
+        ));
+    }
+    if facts.is_empty() {
+        for (a, b, t) in DEFAULT_ARMS {
+            let spec = Cell::Atom(Atom::new(a));
+            specs.push((Atom::new(a), Atom::new(b), Atom::new(t), spec));
+        }
+    }
     let mut out = Vec::new();
-    for it in list_items(&m.heap, c)? {
-        let a = args_of(m, it, "arm", 3, "arm")?;
-        let name = atom(m, a[0])?;
-        let base = atom(m, a[1])?;
-        let tip = atom(m, a[2])?;
+    for (name, base, tip, spec) in specs {
         match Arm::new(&def, name, base.name(), tip.name()) {
             Ok(arm) => out.push(arm),
-            Err(e) => return Err(chain_error(m, e, it)),
+            Err(e) => return Err(chain_error(m, e, spec)),
         }
     }
     Ok(out)
@@ -94,26 +109,69 @@ fn chain_error(m: &mut Machine, e: ChainError, spec: Cell) -> PrologError {
     }
 }
 
-/// `[g(Name, GraspPose, PreGraspOffset), ...]`.
-fn grasps(m: &Machine, c: Cell) -> PResult<Vec<Grasp>> {
+/// An atom as `writeq/1` writes it.
+fn quoted(a: Atom) -> String {
+    let mut s = String::new();
+    if atom_needs_quotes(a.name()) {
+        quote_atom(a.name(), &mut s);
+    } else {
+        s.push_str(a.name());
+    }
+    s
+}
+
+/// The types whose grasps this engine has derived and said so.
+#[derive(Default)]
+struct DerivedNoted(Vec<Atom>);
+
+/// The grasps of object `o`: the KB's `grasp(Type, Name, GraspPose,
+/// PreGraspOffset)` facts for its type ([`crate::kb`]); where there are
+/// none, grasps derived from its shape ([`grasps::derived`]), said once
+/// per type in an engine, naming the public predicate `pred`.
+fn grasps_of(m: &mut Machine, w: &World, o: usize, pred: &str) -> PResult<Vec<Grasp>> {
+    let ty = w.objects[o].otype;
+    let facts = kb::facts_about(m, "grasp", 4, ty);
     let mut out = Vec::new();
-    for it in list_items(&m.heap, c)? {
-        let a = args_of(m, it, "g", 3, "grasp")?;
+    for f in &facts {
+        let c = f.to_heap(m);
+        let arg = |m: &Machine, i| kb::Fact::heap_arg(m, c, i);
         out.push(Grasp {
-            name: atom(m, a[0])?,
-            pose: terms::pose(m, a[1])?,
-            pre_offset: num(m, a[2])?,
+            name: atom(m, arg(m, 1))?,
+            pose: terms::pose(m, arg(m, 2))?,
+            pre_offset: num(m, arg(m, 3))?,
         });
+    }
+    if facts.is_empty() {
+        out = grasps::derived(&w.objects[o].geometry);
+        if !m.ext::<DerivedNoted>().0.contains(&ty) {
+            m.ext::<DerivedNoted>().0.push(ty);
+            let names: Vec<&str> = out.iter().map(|g| g.name.name()).collect();
+            crate::predicates::warn(
+                m,
+                &format!(
+                    "{pred}: no grasp/4 for objects of type {}, so grasps are derived from the shape of {}: {} (kb/grasps.pl declares grasps by type)",
+                    quoted(ty),
+                    quoted(w.objects[o].name),
+                    names.join(", ")
+                ),
+            );
+        }
     }
     Ok(out)
 }
 
-/// `camera(BaseLink, OpticalFrame)` as a chain of model `robot`.
-fn camera(m: &mut Machine, w: &World, robot: usize, c: Cell) -> PResult<Chain> {
-    let a = args_of(m, c, "camera", 2, "camera")?;
-    let base = atom(m, a[0])?;
-    let tip = atom(m, a[1])?;
-    Chain::new(&w.models[robot].def, base.name(), tip.name()).map_err(|e| chain_error(m, e, c))
+/// The head of model `robot` as a chain from its base link to its camera
+/// ([`crate::seeing::predicates::robot_camera`]: the frame seeing uses).
+fn camera(m: &mut Machine, w: &World, robot: usize, culprit: Cell) -> PResult<Chain> {
+    let def = &w.models[robot].def;
+    let (base, l) = robot_camera(m, w, robot, culprit)?;
+    let tip = def.links[l].name;
+    Chain::new(def, base.name(), tip.name()).map_err(|e| {
+        let spec = m
+            .heap
+            .compound(Atom::new("camera"), &[Cell::Atom(base), Cell::Atom(tip)]);
+        chain_error(m, e, spec)
+    })
 }
 
 /// `'$reach_objects'(?W, +Robot, ?O, -Pairs, +Pred)`: the `O-Type` pairs
@@ -155,20 +213,31 @@ fn object(m: &Machine, w: &World, c: Cell) -> PResult<Option<usize>> {
     })
 }
 
-/// `'$reachable'(?W, +Robot, +O, +Arms, +Grasps, +First, -Reaching, +Pred)`:
-/// the names of the arms that reach O with some grasp (with `First` =
-/// `true`, at most the first one found).
+/// `'$reachable'(?W, +Robot, +O, ?Arm, +First, -Reaching, +Pred)`: the
+/// names of the arms (only Arm, when it is bound) that reach O with some
+/// grasp (with `First` = `true`, at most the first one found).
 fn reachable(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
-    set_ctx(m, args[7]);
+    set_ctx(m, args[6]);
+    let pred = pred_name(m);
     let wi = terms::world(m, args[0])?;
-    let first = atom(m, args[5])?.name() == "true";
+    let only = match m.deref(args[3]) {
+        Cell::Ref(_) => None,
+        _ => Some(atom(m, args[3])?),
+    };
+    let first = atom(m, args[4])?.name() == "true";
     let names = with_world_ref(m, wi, |m, w| -> PResult<Vec<Atom>> {
         let r = robot(m, w, args[1])?;
         let Some(o) = object(m, w, args[2])? else {
             return Ok(Vec::new());
         };
-        let arms = arms(m, w, r, args[3])?;
-        let gs = grasps(m, args[4])?;
+        let mut arms = arms(m, w, r)?;
+        if let Some(a) = only {
+            arms.retain(|x| x.name == a);
+            if arms.is_empty() {
+                return Ok(Vec::new());
+            }
+        }
+        let gs = grasps_of(m, w, o, &pred)?;
         let rng = m.ext::<Rng>();
         let mut out = Vec::new();
         for (k, a) in arms.iter().enumerate() {
@@ -183,14 +252,15 @@ fn reachable(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     })?;
     let cells: Vec<Cell> = names.into_iter().map(Cell::Atom).collect();
     let l = m.heap.list(&cells);
-    Ok(m.unify(args[6], l))
+    Ok(m.unify(args[5], l))
 }
 
-/// `'$blocking'(?W, +Robot, +O, +Arms, +Grasps, -Blockers, +Pred)`: what
-/// the robot collides with in the reaching configurations (unsorted);
-/// fails when there is no reaching configuration.
+/// `'$blockers'(?W, +Robot, +O, -Blockers, +Pred)`: what the robot
+/// collides with in the reaching configurations (unsorted); fails when
+/// there is no reaching configuration.
 fn blocking(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
-    set_ctx(m, args[6]);
+    set_ctx(m, args[4]);
+    let pred = pred_name(m);
     let wi = terms::world(m, args[0])?;
     let tol = ws(m).flags.contact_tolerance;
     let found = with_world_ref(m, wi, |m, w| -> PResult<Option<Vec<Cell>>> {
@@ -198,8 +268,8 @@ fn blocking(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
         let Some(o) = object(m, w, args[2])? else {
             return Ok(None);
         };
-        let arms = arms(m, w, r, args[3])?;
-        let gs = grasps(m, args[4])?;
+        let arms = arms(m, w, r)?;
+        let gs = grasps_of(m, w, o, &pred)?;
         let rng = m.ext::<Rng>();
         let Some(bodies) = reach::blockers(w, r, o, &arms, &gs, tol, rng) else {
             return Ok(None);
@@ -215,7 +285,7 @@ fn blocking(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
         return Ok(false);
     };
     let l = m.heap.list(&cells);
-    Ok(m.unify(args[5], l))
+    Ok(m.unify(args[3], l))
 }
 
 /// The point a camera looks at for a target term: a pose's position, or
@@ -243,15 +313,16 @@ fn head_for(w: &World, robot: usize, cam: &Chain, p: DVec3) -> Option<Vec<f64>> 
     head::point_at(cam, &cam.base_pose(md), p, &cam.read(md))
 }
 
-/// `'$look_at'(+Robot, +Target, +Camera, +Pred)`: pan and tilt so that the
-/// camera's optical axis passes through Target; undone on backtracking.
+/// `'$look_at'(+Robot, +Target, +Pred)`: pan and tilt so that the optical
+/// axis of the robot's camera passes through Target; undone on
+/// backtracking.
 fn look_at(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
-    set_ctx(m, args[3]);
+    set_ctx(m, args[2]);
     let cur = ws(m).current;
     let (r, cam, q) = with_world_ref(m, cur, |m, w| -> PResult<_> {
         let r = robot(m, w, args[0])?;
         let p = look_point(m, w, args[1])?;
-        let cam = camera(m, w, r, args[2])?;
+        let cam = camera(m, w, r, args[0])?;
         let q = head_for(w, r, &cam, p);
         Ok((r, cam, q))
     })?;
@@ -336,7 +407,7 @@ fn sample_bases(
     args: &[Cell],
     state: &mut Option<Box<dyn Any + Send>>,
     band: (f64, f64),
-    check: impl FnOnce(&mut Machine, &World, usize) -> PResult<Check>,
+    check: impl FnOnce(&mut Machine, &World, usize, usize) -> PResult<Check>,
     out: Cell,
 ) -> PResult<bool> {
     let (mut tries, mut misses) = match state.take() {
@@ -354,7 +425,7 @@ fn sample_bases(
     let Some(o) = object(m, &world, args[1])? else {
         return Err(PrologError::type_err("object", m.deref(args[1])));
     };
-    let check = check(m, &world, r)?;
+    let check = check(m, &world, r, o)?;
     let front = stand::base_box(&world, r).max.x.max(0.0);
     let at = world.object_pose(o).t;
     let z = world.models[r].base.t.z;
@@ -397,40 +468,44 @@ fn sample_bases(
     Ok(false)
 }
 
-/// `'$poses_for_reaching'(+Robot, +O, +Arms, +Grasps, -BasePose)`.
+/// `'$poses_for_reaching'(+Robot, +O, -BasePose)`.
 fn poses_for_reaching(
     m: &mut Machine,
     args: &[Cell],
     state: &mut Option<Box<dyn Any + Send>>,
 ) -> PResult<bool> {
     ctx(m, "poses_for_reaching", 3);
-    let (a, g) = (args[2], args[3]);
     sample_bases(
         m,
         args,
         state,
         stand::REACH_BAND,
-        |m, w, r| Ok(Check::Reach(arms(m, w, r, a)?, grasps(m, g)?)),
-        args[4],
+        |m, w, r, o| {
+            Ok(Check::Reach(
+                arms(m, w, r)?,
+                grasps_of(m, w, o, "poses_for_reaching/3")?,
+            ))
+        },
+        args[2],
     )
 }
 
-/// `'$poses_for_seeing'(+Robot, +O, +Camera, -BasePose)`: validated by
-/// pointing the head at O and `visible/3`'s test.
+/// `'$poses_for_seeing'(+Robot, +O, -BasePose)`: validated by pointing the
+/// head at O and `visible/3`'s test.
 fn poses_for_seeing(
     m: &mut Machine,
     args: &[Cell],
     state: &mut Option<Box<dyn Any + Send>>,
 ) -> PResult<bool> {
     ctx(m, "poses_for_seeing", 3);
-    let c = args[2];
+    let c = args[0];
     sample_bases(
         m,
         args,
         state,
         stand::SEE_BAND,
-        |m, w, r| Ok(Check::See(Box::new(camera(m, w, r, c)?))),
-        args[3],
+        |m, w, r, _| Ok(Check::See(Box::new(camera(m, w, r, c)?))),
+        args[2],
     )
 }
 
@@ -445,38 +520,38 @@ pub const REACHING_PREDICATES: &[Builtin] = &[
     ),
     det!(
         "$reachable",
-        8,
+        7,
         reachable,
-        "?world, +model, +object, +list, +list, +boolean, -list, +indicator",
-        "The arms that reach an object with one of the grasps."
+        "?world, +model, +object, ?atom, +boolean, -list, +indicator",
+        "The arms that reach an object with one of its grasps."
     ),
     det!(
-        "$blocking",
-        7,
+        "$blockers",
+        5,
         blocking,
-        "?world, +model, +object, +list, +list, -list, +indicator",
+        "?world, +model, +object, -list, +indicator",
         "What the robot collides with in the reaching configurations."
     ),
     det!(
         "$look_at",
-        4,
+        3,
         look_at,
-        "+model, +term, +camera, +indicator",
+        "+model, +term, +indicator",
         "Pan and tilt the head to a target; undone on backtracking."
     ),
     Builtin {
         name: "$poses_for_reaching",
-        arity: 5,
+        arity: 3,
         func: NonDet(poses_for_reaching),
-        modes: "+model, +object, +list, +list, -pose",
+        modes: "+model, +object, -pose",
         doc: "Sampled base poses from which the robot reaches an object.",
         iso: false,
     },
     Builtin {
         name: "$poses_for_seeing",
-        arity: 4,
+        arity: 3,
         func: NonDet(poses_for_seeing),
-        modes: "+model, +object, +camera, -pose",
+        modes: "+model, +object, -pose",
         doc: "Sampled base poses from which the robot's head points at an object.",
         iso: false,
     },

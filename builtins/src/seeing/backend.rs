@@ -22,7 +22,11 @@ static FELL_BACK: Once = Once::new();
 
 /// The shared GPU renderer, opened on first use; `Err` says why there is none.
 fn gpu() -> &'static Result<Mutex<GpuRenderer>, String> {
-    GPU.get_or_init(|| GpuRenderer::new().map(Mutex::new))
+    GPU.get_or_init(|| {
+        GpuRenderer::new()
+            .map(Mutex::new)
+            .map_err(|e| e.to_string())
+    })
 }
 
 /// Run `f` with the renderer the flag value `choice` names (`cpu`, `gpu`

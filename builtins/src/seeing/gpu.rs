@@ -142,11 +142,42 @@ fn rank(info: &wgpu::AdapterInfo) -> (u8, u8) {
     (kind, backend)
 }
 
+/// Why no GPU renderer could be opened.
+#[derive(Clone, Debug, PartialEq)]
+pub enum OpenError {
+    /// The machine has no Vulkan or GL adapter at all, not even Mesa's
+    /// software one: the only reason a GPU test may skip in CI.
+    NoAdapter,
+    /// An adapter exists but gave no device or no pipeline.
+    Failed(String),
+}
+
+impl std::fmt::Display for OpenError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            OpenError::NoAdapter => write!(f, "no GPU adapter (neither Vulkan nor GL) was found"),
+            OpenError::Failed(e) => f.write_str(e),
+        }
+    }
+}
+
+/// Mesa's Vulkan and EGL loaders complain on stderr ("XDG_RUNTIME_DIR is
+/// invalid or not set") when a GPU is opened on a machine without a
+/// desktop session. They need only a folder: give them the temporary one
+/// when none is set. Call it before other threads start (the binary does,
+/// first thing; tests and benches before opening a GPU), since it sets an
+/// environment variable.
+pub fn quiet_mesa_loaders() {
+    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
+        std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir());
+    }
+}
+
 impl GpuRenderer {
     /// Open an adapter and a device, or say why not. Vulkan and GL are
     /// tried (`WGPU_BACKEND` overrides); a real GPU is preferred to a
     /// software one (Mesa's lavapipe or llvmpipe).
-    pub fn new() -> Result<GpuRenderer, String> {
+    pub fn new() -> Result<GpuRenderer, OpenError> {
         let desc = wgpu::InstanceDescriptor {
             backends: wgpu::Backends::VULKAN | wgpu::Backends::GL,
             ..wgpu::InstanceDescriptor::new_without_display_handle()
@@ -155,10 +186,7 @@ impl GpuRenderer {
         let instance = wgpu::Instance::new(desc);
         let mut adapters = pollster::block_on(instance.enumerate_adapters(wgpu::Backends::all()));
         adapters.sort_by_key(|a| rank(&a.get_info()));
-        let adapter = adapters
-            .into_iter()
-            .next()
-            .ok_or_else(|| "no GPU adapter (neither Vulkan nor GL) was found".to_string())?;
+        let adapter = adapters.into_iter().next().ok_or(OpenError::NoAdapter)?;
         let info = adapter.get_info();
         let limits = adapter.limits();
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
@@ -166,7 +194,7 @@ impl GpuRenderer {
             required_limits: limits.clone(),
             ..Default::default()
         }))
-        .map_err(|e| format!("GPU adapter {}: no device: {e}", info.name))?;
+        .map_err(|e| OpenError::Failed(format!("GPU adapter {}: no device: {e}", info.name)))?;
 
         let uncaptured = Arc::new(Mutex::new(None));
         let slot = uncaptured.clone();
@@ -182,7 +210,10 @@ impl GpuRenderer {
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
         let pipeline = pipeline(&device);
         if let Some(e) = pollster::block_on(scope.pop()) {
-            return Err(format!("GPU adapter {}: no pipeline: {e}", info.name));
+            return Err(OpenError::Failed(format!(
+                "GPU adapter {}: no pipeline: {e}",
+                info.name
+            )));
         }
         Ok(GpuRenderer {
             device,
@@ -729,9 +760,7 @@ mod tests {
     use rapier3d::glamx::DVec3;
 
     fn renderer() -> Option<GpuRenderer> {
-        if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
-            std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir());
-        }
+        quiet_mesa_loaders();
         match GpuRenderer::new() {
             Ok(r) => Some(r),
             Err(e) => {

@@ -3,71 +3,77 @@
 //! the list-returning natives here), `render_png/3` and `render_ids_png/3`.
 //!
 //! A camera argument is a pose (the optical frame: z forward, x right, y
-//! down), a robot (its camera link: a `camera_link(Robot, Link)` fact, else
-//! the first of the PR2's usual optical frames it has, else any link whose
-//! name ends in `_optical_frame`), or `link(Model, Link)` (that link's frame
-//! as the optical frame). The intrinsics come from the `camera` flag, the
+//! down), a robot (its camera, [`robot_camera`]: the KB's `robot_camera/3`
+//! or `camera_link/2` fact, else the first of the PR2's usual optical
+//! frames it has, else any link whose name ends in `_optical_frame`), or
+//! `link(Model, Link)` (that link's frame as the optical frame). The intrinsics come from the `camera` flag, the
 //! back end from the `renderer` flag.
 
 use super::backend;
 use super::camera::Camera;
 use super::image::{IdImage, BACKGROUND};
-use super::raycast::CpuRenderer;
+use super::raycast::{CpuRenderer, Prepared};
 use super::scene::Scene;
 use super::visibility::{self, SeeingCache};
-use super::IdRenderer;
+use super::{IdRenderer, PixelRect};
 use crate::pose::Pose;
 use crate::predicates::{body_target, ctx, with_world_ref, ws};
 use crate::terms::{self, text};
 use crate::world::{BodyId, Target, World};
 use envision_interpreter::machine::database::NativeFn::Det;
-use envision_interpreter::{atoms, Atom, Builtin, Cell, Machine, PResult, PrologError, Store};
+use envision_interpreter::{
+    atoms, Atom, Builtin, Cell, FlatTerm, Machine, PResult, PrologError, Store,
+};
+use std::sync::atomic::Ordering;
 
 /// The optical frames a robot's camera is looked for in, in this order
-/// (after a `camera_link/2` fact), before any `*_optical_frame`.
+/// (after the KB's facts), before any `*_optical_frame`.
 pub const CAMERA_LINKS: &[&str] = &[
     "wide_stereo_optical_frame",
     "head_mount_kinect_rgb_optical_frame",
     "narrow_stereo_optical_frame",
 ];
 
-/// The link a `camera_link(Robot, Link)` fact names for `robot`.
-fn camera_link_fact(m: &Machine, robot: Atom) -> Option<Atom> {
-    let p = m.db.lookup(Atom::new("camera_link"), 2)?;
-    let clauses = p.clauses.load();
-    for cl in clauses.iter() {
-        let t = &cl.term;
-        let Some((f, 2, b)) = t.functor_of(t.cells[0]) else {
-            continue;
-        };
-        if f.name() != "camera_link" || t.deref(t.cell(b)) != Cell::Atom(robot) {
-            continue;
-        }
-        if let Cell::Atom(l) = t.deref(t.cell(b + 1)) {
-            return Some(l);
-        }
-    }
-    None
-}
+/// The head chain's base when no `robot_camera/3` fact names one.
+pub const DEFAULT_HEAD_BASE: &str = "torso_lift_link";
 
-/// The camera link of model `k`: its index, or the culprit's error.
-fn robot_camera(m: &Machine, w: &World, k: usize, culprit: Cell) -> PResult<usize> {
+/// A robot's camera: the base link of its head chain (pan and tilt from
+/// there) and the index of its optical frame. One camera per robot: seeing
+/// (`visible/2`, `render_png/3`) and pointing (`look_at/2`,
+/// `poses_for_seeing/3`) both ask here, so they use the same frame. The
+/// frame is the KB's `camera_link(Robot, OpticalFrame)` fact, else the
+/// optical frame of its `robot_camera(Robot, BaseLink, OpticalFrame)`
+/// fact, else the first of [`CAMERA_LINKS`] the model has, else its first
+/// link named `*_optical_frame`; the base is `robot_camera/3`'s, else
+/// [`DEFAULT_HEAD_BASE`]. A fact naming a missing link is
+/// `existence_error(link, L)`; no camera at all `existence_error(camera,
+/// culprit)`.
+pub fn robot_camera(m: &Machine, w: &World, k: usize, culprit: Cell) -> PResult<(Atom, usize)> {
     let md = &w.models[k];
-    if let Some(l) = camera_link_fact(m, md.name) {
+    let head = crate::kb::facts_about(m, "robot_camera", 3, md.name)
+        .iter()
+        .find_map(|f| Some((f.atom(1)?, f.atom(2)?)));
+    let base = head.map_or_else(|| Atom::new(DEFAULT_HEAD_BASE), |(b, _)| b);
+    let named = crate::kb::facts_about(m, "camera_link", 2, md.name)
+        .iter()
+        .find_map(|f| f.atom(1))
+        .or(head.map(|(_, c)| c));
+    if let Some(l) = named {
         return match md.def.link_index.get(&l) {
-            Some(&i) => Ok(i),
+            Some(&i) => Ok((base, i)),
             None => Err(PrologError::existence_err("link", Cell::Atom(l))),
         };
     }
     for name in CAMERA_LINKS {
         if let Some(&i) = md.def.link_index.get(&Atom::new(name)) {
-            return Ok(i);
+            return Ok((base, i));
         }
     }
     md.def
         .links
         .iter()
         .position(|l| l.name.name().ends_with("_optical_frame"))
+        .map(|i| (base, i))
         .ok_or_else(|| PrologError::existence_err("camera", culprit))
 }
 
@@ -85,7 +91,7 @@ pub fn camera_pose(m: &Machine, w: &World, c: Cell) -> PResult<Pose> {
     }
     match terms::target(m, w, t) {
         Ok(Target::Model(k)) => {
-            let l = robot_camera(m, w, k, t)?;
+            let (_, l) = robot_camera(m, w, k, t)?;
             Ok(w.models[k].links[l])
         }
         Ok(Target::Link(k, l)) => Ok(w.models[k].links[l]),
@@ -294,39 +300,104 @@ pub fn write_png(path: &str, width: u32, height: u32, px: &[[u8; 3]]) -> Result<
     wr.finish().map_err(|e| e.to_string())
 }
 
-/// `render_png/3` and `render_ids_png/3`.
-fn render_file(m: &mut Machine, args: &[Cell], ids: bool) -> PResult<bool> {
-    let wi = terms::world(m, args[0])?;
-    let file = text(m, args[2])?;
-    let px = with_world_ref(m, wi, |m, w| -> PResult<(Camera, Vec<[u8; 3]>)> {
-        let pose = camera_pose(m, w, args[1])?;
+/// Rows of a picture rendered between two looks at the interrupt flag.
+const BAND_ROWS: u32 = 32;
+
+/// `'$aborted'`, as the engine throws it when Ctrl-C sets the interrupt
+/// flag.
+fn aborted() -> PrologError {
+    PrologError::Thrown(FlatTerm::atomic(Cell::Atom(Atom::new("$aborted"))))
+}
+
+/// `render_png/2,3` and `render_ids_png/2,3`: the picture is rendered in
+/// bands of [`BAND_ROWS`] rows, looking at the engine's interrupt flag
+/// between bands, so that Ctrl-C stops a big picture (the engine polls the
+/// flag only between calls).
+fn render_file(
+    m: &mut Machine,
+    world: Option<Cell>,
+    camera: Cell,
+    file: Cell,
+    ids: bool,
+) -> PResult<bool> {
+    let wi = match world {
+        Some(c) => terms::world(m, c)?,
+        None => ws(m).current,
+    };
+    let path = text(m, file)?;
+    let stop = m.interrupt.clone();
+    let px = with_world_ref(m, wi, |m, w| -> PResult<Option<(Camera, Vec<[u8; 3]>)>> {
+        let pose = camera_pose(m, w, camera)?;
         let cam = flag_camera(m, pose);
         let scene = Scene::of_world(w);
-        let px = if ids {
-            let img = rendering(m, |r, _| r.render_ids(&scene, &cam, None))?;
-            id_pixels(&img)
+        let mut px = Vec::with_capacity(cam.width as usize * cam.height as usize);
+        let stopped = || stop.load(Ordering::Relaxed);
+        if ids {
+            let mut img = IdImage::new(cam.width, cam.height);
+            // A back end prepares its scene per call: at most 16 bands.
+            let rows = BAND_ROWS.max(cam.height.div_ceil(16));
+            let done = rendering(m, |r, _| {
+                for y0 in (0..cam.height).step_by(rows as usize) {
+                    if stopped() {
+                        return false;
+                    }
+                    let band = PixelRect {
+                        x0: 0,
+                        y0,
+                        x1: cam.width,
+                        y1: (y0 + rows).min(cam.height),
+                    };
+                    r.render_into(&scene, &cam, band, &mut img);
+                }
+                true
+            })?;
+            if !done {
+                return Ok(None);
+            }
+            px = id_pixels(&img);
         } else {
-            CpuRenderer.render_color(&scene, &cam)
-        };
-        Ok((cam, px))
+            let prep = Prepared::new(&scene);
+            for y0 in (0..cam.height).step_by(BAND_ROWS as usize) {
+                if stopped() {
+                    return Ok(None);
+                }
+                let y1 = (y0 + BAND_ROWS).min(cam.height);
+                px.extend(CpuRenderer.render_color_rows(&prep, &scene, &cam, y0, y1));
+            }
+        }
+        Ok(Some((cam, px)))
     })?;
-    let (cam, px) = px;
-    match write_png(&file, cam.width, cam.height, &px) {
+    let Some((cam, px)) = px else {
+        // Consumed here, as the engine's own poll would have.
+        m.interrupt.store(false, Ordering::Relaxed);
+        return Err(aborted());
+    };
+    match write_png(&path, cam.width, cam.height, &px) {
         Ok(()) => Ok(true),
         Err(_) => Err(PrologError::permission_err(
             "open",
             "source_sink",
-            m.deref(args[2]),
+            m.deref(file),
         )),
     }
 }
 
-fn render_png(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
-    render_file(m, args, false)
+fn render_png3(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
+    render_file(m, Some(args[0]), args[1], args[2], false)
 }
 
-fn render_ids_png(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
-    render_file(m, args, true)
+fn render_ids_png3(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
+    render_file(m, Some(args[0]), args[1], args[2], true)
+}
+
+/// `render_png(+Camera, +File)`: in the current world.
+fn render_png2(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
+    render_file(m, None, args[0], args[1], false)
+}
+
+/// `render_ids_png(+Camera, +File)`: in the current world.
+fn render_ids_png2(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
+    render_file(m, None, args[0], args[1], true)
 }
 
 /// The seeing predicates.
@@ -355,16 +426,30 @@ pub const SEEING_PREDICATES: &[Builtin] = &[
     det!(
         "render_png",
         3,
-        render_png,
+        render_png3,
         "?world, +camera, +file",
         "Write a shaded colour picture of the world seen from a camera (PNG)."
     ),
     det!(
+        "render_png",
+        2,
+        render_png2,
+        "+camera, +file",
+        "render_png/3 in the current world."
+    ),
+    det!(
         "render_ids_png",
         3,
-        render_ids_png,
+        render_ids_png3,
         "?world, +camera, +file",
         "Write the id buffer seen from a camera, one flat colour per body (PNG)."
+    ),
+    det!(
+        "render_ids_png",
+        2,
+        render_ids_png2,
+        "+camera, +file",
+        "render_ids_png/3 in the current world."
     ),
 ];
 

@@ -298,15 +298,30 @@ impl CpuRenderer {
     /// its surface faces the camera (a head light) plus a light from
     /// above; RGB bytes, row-major from the top-left; background light grey.
     pub fn render_color(&self, scene: &Scene, cam: &Camera) -> Vec<[u8; 3]> {
-        let prep = Prepared::new(scene);
-        let (w, h) = (cam.width as usize, cam.height as usize);
-        let mut px = vec![[0u8; 3]; w * h];
+        self.render_color_rows(&Prepared::new(scene), scene, cam, 0, cam.height)
+    }
+
+    /// Rows `y0..y1` of [`CpuRenderer::render_color`]'s picture of an
+    /// already prepared scene, so that a caller can render a big picture
+    /// band by band (and stop between bands).
+    pub fn render_color_rows(
+        &self,
+        prep: &Prepared,
+        scene: &Scene,
+        cam: &Camera,
+        y0: u32,
+        y1: u32,
+    ) -> Vec<[u8; 3]> {
+        let (y0, y1) = (y0.min(cam.height), y1.min(cam.height));
+        let w = cam.width as usize;
+        let mut px = vec![[0u8; 3]; w * (y1 - y0) as usize];
         let up = Vec3::new(0.3, 0.2, 1.0).normalize();
         px.par_chunks_mut(w.max(1))
             .enumerate()
-            .for_each(|(v, row)| {
+            .for_each(|(k, row)| {
+                let v = y0 + k as u32;
                 for (u, out) in row.iter_mut().enumerate() {
-                    let (u, v) = (u as u32, v as u32);
+                    let u = u as u32;
                     *out = match prep.cast(cam, u, v) {
                         None => [205, 215, 225],
                         Some(hit) if hit.id == BACKGROUND => [205, 215, 225],

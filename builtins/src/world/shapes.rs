@@ -64,22 +64,6 @@ impl Bbox {
     pub fn center(&self) -> DVec3 {
         (self.min + self.max) * 0.5
     }
-
-    /// The world box of this local box moved by `p` (its eight corners).
-    pub fn transformed(&self, p: &Pose) -> Bbox {
-        let mut out = Bbox::EMPTY;
-        for i in 0..8 {
-            let c = DVec3::new(
-                if i & 1 == 0 { self.min.x } else { self.max.x },
-                if i & 2 == 0 { self.min.y } else { self.max.y },
-                if i & 4 == 0 { self.min.z } else { self.max.z },
-            );
-            let w = p.apply(c);
-            out.min = out.min.min(w);
-            out.max = out.max.max(w);
-        }
-        out
-    }
 }
 
 /// A shape as the contract writes it (`box/3`, `cylinder/2`, `sphere/1`,

@@ -71,11 +71,6 @@ impl WorldState {
         &self.worlds[self.current]
     }
 
-    /// The current world, to change it.
-    pub fn current_world_mut(&mut self) -> &mut World {
-        &mut self.worlds[self.current]
-    }
-
     /// Copy world `w` into a new handle.
     pub fn copy(&mut self, w: usize) -> usize {
         let c = self.worlds[w].clone();
