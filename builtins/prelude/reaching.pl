@@ -6,6 +6,12 @@
 % grasps derived from the object's shape. Loaded after world.pl, as
 % library predicates.
 
+% For the process modules (prelude/process_modules.pl): Obj's grasps as
+% [g(Name, GraspPose, PreGraspOffset), ...], the KB's for its type or
+% derived from its shape; the type argument is the caller's, unused.
+% '$reach_arms'/2 and '$reach_camera'/2 are natives beside it.
+'$reach_grasps'(_, Gs, O, Pred) :- '$reach_grasps'(O, Gs, Pred).
+
 '$reachable'(W, R, O, Pred) :-
     '$reach_objects'(W, R, O, Os, Pred),
     '$world_member'(O-_, Os),

@@ -25,6 +25,7 @@ use crate::terms::{self, atom, num};
 use crate::world::snapshots::{PhysicsFlags, WorldState};
 use crate::world::{Target, World};
 use envision_interpreter::library::system::Rng;
+use envision_interpreter::library::type_check::list_items;
 use envision_interpreter::machine::database::NativeFn::{Det, NonDet};
 use envision_interpreter::term::write::{atom_needs_quotes, quote_atom};
 use envision_interpreter::{atoms, Atom, Builtin, Cell, Machine, PResult, PrologError, Store};
@@ -32,7 +33,7 @@ use rapier3d::glamx::DVec3;
 use std::any::Any;
 
 /// Name the public predicate given as `Name/Arity` in errors.
-fn set_ctx(m: &mut Machine, c: Cell) {
+pub(crate) fn set_ctx(m: &mut Machine, c: Cell) {
     let t = m.deref(c);
     if let Some((f, 2, a)) = m.heap.functor_of(t) {
         if f == atoms::SLASH {
@@ -51,7 +52,7 @@ fn pred_name(m: &Machine) -> String {
 }
 
 /// The robot argument: a model of world `w`.
-fn robot(m: &Machine, w: &World, c: Cell) -> PResult<usize> {
+pub(crate) fn robot(m: &Machine, w: &World, c: Cell) -> PResult<usize> {
     match terms::target(m, w, c)? {
         Target::Model(k) => Ok(k),
         _ => Err(PrologError::type_err("model", m.deref(c))),
@@ -64,12 +65,12 @@ const DEFAULT_ARMS: &[(&str, &str, &str)] = &[
     ("right", "torso_lift_link", "r_gripper_tool_frame"),
 ];
 
-/// The arms of model `robot` as kinematic chains: the KB's
-/// `robot_arm(Robot, Arm, BaseLink, ToolFrame)` facts for its name
-/// ([`crate::kb`]), else [`DEFAULT_ARMS`].
-fn arms(m: &mut Machine, w: &World, robot: usize) -> PResult<Vec<Arm>> {
-    let def = w.models[robot].def.clone();
-    let facts = kb::facts_about(m, "robot_arm", 4, w.models[robot].name);
+/// The arm specifications of the model called `robot`: `(Arm, BaseLink,
+/// ToolFrame, Culprit)` from the KB's `robot_arm(Robot, Arm, BaseLink,
+/// ToolFrame)` facts ([`crate::kb`]), else [`DEFAULT_ARMS`]; the culprit
+/// is the term an error names.
+fn arm_specs(m: &mut Machine, robot: Atom) -> PResult<Vec<(Atom, Atom, Atom, Cell)>> {
+    let facts = kb::facts_about(m, "robot_arm", 4, robot);
     let mut specs = Vec::new();
     for f in &facts {
         let c = f.to_heap(m);
@@ -87,8 +88,14 @@ fn arms(m: &mut Machine, w: &World, robot: usize) -> PResult<Vec<Arm>> {
             specs.push((Atom::new(a), Atom::new(b), Atom::new(t), spec));
         }
     }
+    Ok(specs)
+}
+
+/// The arms of model `robot` as kinematic chains ([`arm_specs`]).
+fn robot_arms(m: &mut Machine, w: &World, robot: usize) -> PResult<Vec<Arm>> {
+    let def = w.models[robot].def.clone();
     let mut out = Vec::new();
-    for (name, base, tip, spec) in specs {
+    for (name, base, tip, spec) in arm_specs(m, w.models[robot].name)? {
         match Arm::new(&def, name, base.name(), tip.name()) {
             Ok(arm) => out.push(arm),
             Err(e) => return Err(chain_error(m, e, spec)),
@@ -160,6 +167,113 @@ fn grasps_of(m: &mut Machine, w: &World, o: usize, pred: &str) -> PResult<Vec<Gr
     Ok(out)
 }
 
+/// The arguments of a compound `name(...)` of `n` arguments, or a type
+/// error naming `what`.
+fn args_of(m: &Machine, c: Cell, name: &str, n: u32, what: &str) -> PResult<Vec<Cell>> {
+    let t = m.deref(c);
+    match m.heap.functor_of(t) {
+        Some((f, k, a)) if k == n && f.name() == name => {
+            Ok((0..n).map(|i| m.heap.cell(a + i)).collect())
+        }
+        _ => match t {
+            Cell::Ref(_) => Err(PrologError::Instantiation),
+            _ => Err(PrologError::type_err(what, t)),
+        },
+    }
+}
+
+/// `[arm(Name, BaseLink, ToolFrame), ...]` (as `'$reach_arms'/2` gives
+/// them) as chains of model `robot`, for the process modules' natives.
+pub(crate) fn arms(m: &mut Machine, w: &World, robot: usize, c: Cell) -> PResult<Vec<Arm>> {
+    let def = w.models[robot].def.clone();
+    let mut out = Vec::new();
+    for it in list_items(&m.heap, c)? {
+        let a = args_of(m, it, "arm", 3, "arm")?;
+        let name = atom(m, a[0])?;
+        let base = atom(m, a[1])?;
+        let tip = atom(m, a[2])?;
+        match Arm::new(&def, name, base.name(), tip.name()) {
+            Ok(arm) => out.push(arm),
+            Err(e) => return Err(chain_error(m, e, it)),
+        }
+    }
+    Ok(out)
+}
+
+/// `[g(Name, GraspPose, PreGraspOffset), ...]` (as `'$reach_grasps'/3`
+/// gives them), for the process modules' natives.
+pub(crate) fn grasps(m: &Machine, c: Cell) -> PResult<Vec<Grasp>> {
+    let mut out = Vec::new();
+    for it in list_items(&m.heap, c)? {
+        let a = args_of(m, it, "g", 3, "grasp")?;
+        out.push(Grasp {
+            name: atom(m, a[0])?,
+            pose: terms::pose(m, a[1])?,
+            pre_offset: num(m, a[2])?,
+        });
+    }
+    Ok(out)
+}
+
+/// `'$reach_arms'(+Robot, -Arms)`: `[arm(Arm, BaseLink, ToolFrame), ...]`
+/// for the model called Robot ([`arm_specs`]), for the process modules.
+fn reach_arms(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
+    let r = atom(m, args[0])?;
+    let specs = arm_specs(m, r)?;
+    let cells: Vec<Cell> = specs
+        .iter()
+        .map(|&(a, b, t, _)| {
+            let f = Atom::new("arm");
+            m.heap
+                .compound(f, &[Cell::Atom(a), Cell::Atom(b), Cell::Atom(t)])
+        })
+        .collect();
+    let l = m.heap.list(&cells);
+    Ok(m.unify(args[1], l))
+}
+
+/// `'$reach_grasps'(+Obj, -Grasps, +Pred)`: `[g(Name, GraspPose,
+/// PreGraspOffset), ...]` for the object Obj of the current world
+/// ([`grasps_of`], derived ones included), for the process modules.
+fn reach_grasps(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
+    set_ctx(m, args[2]);
+    let pred = pred_name(m);
+    let cur = ws(m).current;
+    let gs = with_world_ref(m, cur, |m, w| -> PResult<Vec<Grasp>> {
+        match object(m, w, args[0])? {
+            Some(o) => grasps_of(m, w, o, &pred),
+            None => Ok(Vec::new()),
+        }
+    })?;
+    let mut cells = Vec::with_capacity(gs.len());
+    for g in &gs {
+        let p = terms::pose_term(m, &g.pose);
+        let c = m.heap.compound(
+            Atom::new("g"),
+            &[Cell::Atom(g.name), p, Cell::Flt(g.pre_offset)],
+        );
+        cells.push(c);
+    }
+    let l = m.heap.list(&cells);
+    Ok(m.unify(args[1], l))
+}
+
+/// `'$reach_camera'(+Robot, -Camera)`: `camera(BaseLink, OpticalFrame)`,
+/// the robot's camera in the current world
+/// ([`crate::seeing::predicates::robot_camera`]), for the process modules.
+fn reach_camera(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
+    let cur = ws(m).current;
+    let (base, tip) = with_world_ref(m, cur, |m, w| -> PResult<(Atom, Atom)> {
+        let r = robot(m, w, args[0])?;
+        let (base, l) = robot_camera(m, w, r, args[0])?;
+        Ok((base, w.models[r].def.links[l].name))
+    })?;
+    let c = m
+        .heap
+        .compound(Atom::new("camera"), &[Cell::Atom(base), Cell::Atom(tip)]);
+    Ok(m.unify(args[1], c))
+}
+
 /// The head of model `robot` as a chain from its base link to its camera
 /// ([`crate::seeing::predicates::robot_camera`]: the frame seeing uses).
 fn camera(m: &mut Machine, w: &World, robot: usize, culprit: Cell) -> PResult<Chain> {
@@ -206,7 +320,7 @@ fn reach_objects(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
 }
 
 /// The object index of a bound object argument.
-fn object(m: &Machine, w: &World, c: Cell) -> PResult<Option<usize>> {
+pub(crate) fn object(m: &Machine, w: &World, c: Cell) -> PResult<Option<usize>> {
     Ok(match terms::target(m, w, c)? {
         Target::Object(i) => Some(i),
         _ => None,
@@ -230,7 +344,7 @@ fn reachable(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
         let Some(o) = object(m, w, args[2])? else {
             return Ok(Vec::new());
         };
-        let mut arms = arms(m, w, r)?;
+        let mut arms = robot_arms(m, w, r)?;
         if let Some(a) = only {
             arms.retain(|x| x.name == a);
             if arms.is_empty() {
@@ -268,7 +382,7 @@ fn blocking(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
         let Some(o) = object(m, w, args[2])? else {
             return Ok(None);
         };
-        let arms = arms(m, w, r)?;
+        let arms = robot_arms(m, w, r)?;
         let gs = grasps_of(m, w, o, &pred)?;
         let rng = m.ext::<Rng>();
         let Some(bodies) = reach::blockers(w, r, o, &arms, &gs, tol, rng) else {
@@ -329,7 +443,7 @@ fn look_at(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     let Some(q) = q else {
         return Ok(false);
     };
-    let md = &mut ws(m).worlds[cur].models[r];
+    let md = ws(m).worlds[cur].model_mut(r);
     let name = md.name;
     let old: Vec<(usize, f64)> = cam.joints.iter().map(|&j| (j, md.joints[j])).collect();
     cam.write(md, &q);
@@ -337,7 +451,7 @@ fn look_at(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
         if let Some(w) = m.ext::<WorldState>().worlds.get_mut(cur) {
             // By name and checked: the model may have been replaced since.
             if let Some(k) = w.find_model(name) {
-                let md = &mut w.models[k];
+                let md = w.model_mut(k);
                 for &(j, v) in &old {
                     if let Some(x) = md.joints.get_mut(j) {
                         *x = v;
@@ -361,7 +475,7 @@ fn sees(w: &World, r: usize, o: usize, cam: &Chain, flags: &PhysicsFlags) -> PRe
         return Ok(false);
     };
     let mut w2 = w.clone();
-    cam.write(&mut w2.models[r], &q);
+    cam.write(w2.model_mut(r), &q);
     let pose = cam.tip_pose(&cam.base_pose(&w2.models[r]), &q);
     let (width, height, vfov, near, far) = flags.camera;
     let camera = Camera {
@@ -482,7 +596,7 @@ fn poses_for_reaching(
         stand::REACH_BAND,
         |m, w, r, o| {
             Ok(Check::Reach(
-                arms(m, w, r)?,
+                robot_arms(m, w, r)?,
                 grasps_of(m, w, o, "poses_for_reaching/3")?,
             ))
         },
@@ -517,6 +631,27 @@ pub const REACHING_PREDICATES: &[Builtin] = &[
         reach_objects,
         "?world, +model, ?object, -list, +indicator",
         "Object-Type pairs a reaching predicate tries."
+    ),
+    det!(
+        "$reach_arms",
+        2,
+        reach_arms,
+        "+model, -list",
+        "The robot's arms as arm(Arm, BaseLink, ToolFrame) terms."
+    ),
+    det!(
+        "$reach_grasps",
+        3,
+        reach_grasps,
+        "+object, -list, +indicator",
+        "An object's grasps as g(Name, GraspPose, PreGraspOffset) terms."
+    ),
+    det!(
+        "$reach_camera",
+        2,
+        reach_camera,
+        "+model, -term",
+        "The robot's camera as camera(BaseLink, OpticalFrame)."
     ),
     det!(
         "$reachable",

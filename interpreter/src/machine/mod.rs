@@ -987,9 +987,19 @@ impl Machine {
 
     /// Run until the query is proved (`Ok(true)`), fails back to its barrier
     /// (`Ok(false)`) or raises an uncaught error.
+    ///
+    /// A panic in a native (a bug of envision, never the program's fault)
+    /// is caught here and thrown as `error(system_error(Message), Name/Arity)`
+    /// naming the predicate that was running, so that `catch/3` can handle it
+    /// and the choicepoint it unwinds to restores the stacks.
     pub fn run(&mut self) -> PResult<bool> {
         loop {
-            match self.run_inner() {
+            let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| self.run_inner()))
+                .unwrap_or_else(|p| {
+                    self.pending = None;
+                    Err(PrologError::from_panic(p.as_ref()))
+                });
+            match r {
                 Ok(b) => return Ok(b),
                 Err(e) => {
                     if !self.throw(e)? {
@@ -1204,6 +1214,10 @@ impl Machine {
                 let c = culprit(self, c);
                 self.heap.compound(Atom::new("uninstantiation_error"), &[c])
             }
+            PrologError::System(msg) => {
+                let a = Cell::Atom(Atom::new(msg));
+                self.heap.compound(Atom::new("system_error"), &[a])
+            }
             PrologError::Thrown(f) => {
                 let mut v = Vec::new();
                 return copy::materialize(&mut self.heap, f, &mut v);
@@ -1237,8 +1251,8 @@ impl Machine {
         if let PrologError::Halt(_) = e {
             return Err(e);
         }
-        let ball = self.error_ball(&e);
-        let aborted = matches!(ball.root(), Cell::Atom(a) if a.name() == "$aborted");
+        let mut ball = self.error_ball(&e);
+        let mut aborted = matches!(ball.root(), Cell::Atom(a) if a.name() == "$aborted");
         loop {
             let Some(i) = self.cps.len().checked_sub(1) else {
                 return Err(PrologError::Thrown(ball));
@@ -1257,11 +1271,24 @@ impl Machine {
                     if self.unify(catcher, b) {
                         self.next = cont;
                         self.cur_pred = (atoms::CATCH, 3);
-                        self.meta_call(recovery)?;
-                        if self.pending.is_none() {
-                            self.cont = self.next;
+                        match self.meta_call(recovery) {
+                            Ok(()) => {
+                                if self.pending.is_none() {
+                                    self.cont = self.next;
+                                }
+                                return Ok(true);
+                            }
+                            // A recovery that cannot start (a variable, a
+                            // number) raises its error to the catches
+                            // outside this one.
+                            Err(e) => {
+                                self.pending = None;
+                                ball = self.error_ball(&e);
+                                aborted =
+                                    matches!(ball.root(), Cell::Atom(a) if a.name() == "$aborted");
+                                continue;
+                            }
                         }
-                        return Ok(true);
                     }
                     self.undo_trail(mark);
                 }
