@@ -8,13 +8,15 @@
 //! changes are undone when it ends, so every iteration starts from the
 //! same scene.
 
+#[path = "../tests/common/mod.rs"]
+mod support;
 use criterion::{criterion_group, criterion_main, Criterion};
 use envision_builtins::embed::{engine, holds};
 use envision_interpreter::Machine;
 use std::hint::black_box;
 
 fn run(m: &mut Machine, g: &str) {
-    envision_builtins::embed::assert_holds(m, g)
+    support::assert_holds(m, g)
 }
 
 /// The scenario, the CPU renderer, the robot's base pose for reaching the

@@ -112,7 +112,7 @@ fn benches(c: &mut Criterion) {
         |b| {
             b.iter(|| {
                 step += 1;
-                moved.objects[ci].pose.t.x = -1.2 + 1e-6 * (step % 1000) as f64;
+                moved.object_mut(ci).pose.t.x = -1.2 + 1e-6 * (step % 1000) as f64;
                 black_box(visibility::visibility(
                     &moved,
                     &pc,

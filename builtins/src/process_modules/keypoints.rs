@@ -245,6 +245,10 @@ pub fn set_joints(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     Ok(true)
 }
 
+/// The joint behind an articulated part: model, joint, lower and upper
+/// limit, value.
+type Articulation = (Atom, Atom, f64, f64, f64);
+
 /// `'$pm_articulation'(+Part, -Model, -Joint, -Lower, -Upper, -Value, +Pred)`:
 /// the joint that moves an articulated part (a link, or an alias of one):
 /// the first movable joint on the way from the link to its model's root
@@ -255,35 +259,31 @@ pub fn set_joints(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
 pub fn articulation(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     set_ctx(m, args[6]);
     let cur = ws(m).current;
-    let found = with_world_ref(
-        m,
-        cur,
-        |m, w| -> PResult<Option<(Atom, Atom, f64, f64, f64)>> {
-            let Target::Link(k, l) = terms::target(m, w, args[0])? else {
-                return Err(PrologError::type_err("link", m.deref(args[0])));
+    let found = with_world_ref(m, cur, |m, w| -> PResult<Option<Articulation>> {
+        let Target::Link(k, l) = terms::target(m, w, args[0])? else {
+            return Err(PrologError::type_err("link", m.deref(args[0])));
+        };
+        let md = &w.models[k];
+        let def = &md.def;
+        let mut link = l;
+        // Each step goes one link up; a tree has at most as many joints.
+        for _ in 0..=def.joints.len() {
+            let Some(j) = def.joints.iter().position(|j| j.child == link) else {
+                return Ok(None);
             };
-            let md = &w.models[k];
-            let def = &md.def;
-            let mut link = l;
-            // Each step goes one link up; a tree has at most as many joints.
-            for _ in 0..=def.joints.len() {
-                let Some(j) = def.joints.iter().position(|j| j.child == link) else {
-                    return Ok(None);
+            let jd = &def.joints[j];
+            if jd.movable() {
+                let (lo, hi) = if jd.limited() {
+                    (jd.lower, jd.upper)
+                } else {
+                    (-std::f64::consts::PI, std::f64::consts::PI)
                 };
-                let jd = &def.joints[j];
-                if jd.movable() {
-                    let (lo, hi) = if jd.limited() {
-                        (jd.lower, jd.upper)
-                    } else {
-                        (-std::f64::consts::PI, std::f64::consts::PI)
-                    };
-                    return Ok(Some((md.name, jd.name, lo, hi, md.joints[j])));
-                }
-                link = jd.parent;
+                return Ok(Some((md.name, jd.name, lo, hi, md.joints[j])));
             }
-            Ok(None)
-        },
-    )?;
+            link = jd.parent;
+        }
+        Ok(None)
+    })?;
     let Some((model, joint, lo, hi, v)) = found else {
         return Err(PrologError::domain_err(
             "articulated_part",
