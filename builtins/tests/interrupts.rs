@@ -2,7 +2,8 @@
 //! engine's interrupt flag): a big picture is rendered in bands and the
 //! flag is looked at between them, so `render_png/2,3` and
 //! `render_ids_png/2,3` throw `'$aborted'` and write no file, instead of
-//! finishing the whole picture first.
+//! finishing the whole picture first; `visibility/3` and its kin look at
+//! the flag between the bodies they enumerate.
 
 mod common;
 
@@ -60,4 +61,18 @@ fn an_interrupted_picture_throws_aborted_and_writes_nothing() {
         assert!(holds(&mut m, "true").expect("true"));
     }
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn an_interrupted_enumeration_of_what_is_seen_throws_aborted() {
+    let mut m = kitchen();
+    // A million pixels: one full render is quick, every body's solo render
+    // after it adds up.
+    common::assert_holds(
+        &mut m,
+        "set_physics_flag(camera, camera(1024, 1024, 0.8726646259971648, 0.1, 10))",
+    );
+    let r = interrupted(&mut m, "visibility(pr2, O, F)");
+    assert!(is_abort(&r), "{r:?}");
+    assert!(!m.interrupt.load(Ordering::Relaxed));
 }

@@ -477,15 +477,7 @@ fn sees(w: &World, r: usize, o: usize, cam: &Chain, flags: &PhysicsFlags) -> PRe
     let mut w2 = w.clone();
     cam.write(w2.model_mut(r), &q);
     let pose = cam.tip_pose(&cam.base_pose(&w2.models[r]), &q);
-    let (width, height, vfov, near, far) = flags.camera;
-    let camera = Camera {
-        pose,
-        width: width.clamp(1, u32::MAX as i64) as u32,
-        height: height.clamp(1, u32::MAX as i64) as u32,
-        vfov,
-        near,
-        far,
-    };
+    let camera = Camera::from_flag(pose, flags.camera);
     // A cache of its own: every candidate is a world state of its own,
     // seen once.
     let mut cache = SeeingCache::default();

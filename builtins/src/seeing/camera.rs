@@ -27,6 +27,21 @@ pub struct Camera {
 }
 
 impl Camera {
+    /// The camera the `camera` physics flag describes, `(Width, Height,
+    /// VerticalFov, Near, Far)` (validated by `set_physics_flag/2`), at
+    /// `pose`.
+    pub fn from_flag(pose: Pose, flag: (i64, i64, f64, f64, f64)) -> Camera {
+        let (w, h, vfov, near, far) = flag;
+        Camera {
+            pose,
+            width: w.clamp(1, u32::MAX as i64) as u32,
+            height: h.clamp(1, u32::MAX as i64) as u32,
+            vfov,
+            near,
+            far,
+        }
+    }
+
     /// CRAM's camera (the `camera` flag's default): 320x200 pixels, a 50
     /// degree vertical field of view, depths 0.1 to 10 m, at `pose`.
     pub fn cram(pose: Pose) -> Camera {

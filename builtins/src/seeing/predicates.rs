@@ -103,15 +103,7 @@ pub fn camera_pose(m: &Machine, w: &World, c: Cell) -> PResult<Pose> {
 
 /// The camera of the `camera` flag at `pose`.
 fn flag_camera(m: &mut Machine, pose: Pose) -> Camera {
-    let (w, h, vfov, near, far) = ws(m).flags.camera;
-    Camera {
-        pose,
-        width: w.clamp(1, u32::MAX as i64) as u32,
-        height: h.clamp(1, u32::MAX as i64) as u32,
-        vfov,
-        near,
-        far,
-    }
+    Camera::from_flag(pose, ws(m).flags.camera)
 }
 
 /// Run `f` with the flag's renderer and this engine's cache; no GPU when
@@ -184,6 +176,7 @@ fn relation(m: &mut Machine, args: &[Cell], ask: Ask, name: &str, a: Cell) -> PR
     let o = m.deref(args[2]);
     let threshold = ws(m).flags.visibility_threshold;
     let out = args[if let Ask::Occluders = ask { 4 } else { 3 }];
+    let stop = m.interrupt.clone();
     let cells = with_world_ref(m, wi, |m, w| -> PResult<Vec<Cell>> {
         let pose = camera_pose(m, w, args[1])?;
         let only = match o {
@@ -207,8 +200,11 @@ fn relation(m: &mut Machine, args: &[Cell], ask: Ask, name: &str, a: Cell) -> PR
                     .map(body_target)
                     .collect(),
             };
+            // Ctrl-C is looked at between bodies: a scene of many bodies
+            // seen by a big camera is long work.
             targets
                 .into_iter()
+                .take_while(|_| !stop.load(Ordering::Relaxed))
                 .map(|t| match ask {
                     Ask::Occluders => {
                         let mut occ = visibility::occluders(w, &cam, t, r, cache);
@@ -219,6 +215,9 @@ fn relation(m: &mut Machine, args: &[Cell], ask: Ask, name: &str, a: Cell) -> PR
                 })
                 .collect()
         })?;
+        if stop.swap(false, Ordering::Relaxed) {
+            return Err(aborted());
+        }
         let mut cells = Vec::new();
         for (t, f, occ) in rows {
             let ot = if only.is_some() {
