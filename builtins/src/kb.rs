@@ -117,3 +117,56 @@ pub fn facts_about(m: &Machine, name: &str, arity: u32, first: Atom) -> Vec<Fact
     v.retain(|f| f.atom(0) == Some(first));
     v
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::embed::{engine, holds};
+
+    fn names(m: &Machine) -> Vec<String> {
+        facts(m, "kb_probe", 2)
+            .iter()
+            .filter_map(|f| f.text(0))
+            .collect()
+    }
+
+    #[test]
+    fn a_retracted_fact_is_gone_even_where_it_stays_in_the_store() {
+        let mut m = engine().expect("engine");
+        // Long enough that a retract from the middle leaves the clause in
+        // the list, stamped dead (the store's lazy removal).
+        assert!(holds(
+            &mut m,
+            "forall(between(1, 40, I), (atom_concat(p, I, A), assertz(kb_probe(A, I))))"
+        )
+        .expect("assert"));
+        assert_eq!(names(&m).len(), 40);
+        assert!(holds(&mut m, "retract(kb_probe(p20, _))").expect("retract"));
+        let left = names(&m);
+        assert_eq!(left.len(), 39);
+        assert!(!left.iter().any(|n| n == "p20"));
+        // The raw store still holds it: what this module exists to skip.
+        let p = m.db.lookup(Atom::new("kb_probe"), 2).expect("defined");
+        assert_eq!(p.clauses.load().len(), 40);
+        assert_eq!(facts_about(&m, "kb_probe", 2, Atom::new("p21")).len(), 1);
+    }
+
+    #[test]
+    fn rules_are_not_facts_and_arguments_read_as_they_are() {
+        let mut m = engine().expect("engine");
+        assert!(holds(
+            &mut m,
+            "atom_string(text, S), assertz(kb_probe(S, link(m, l))), assertz((kb_probe(rule, x) :- 1 < 2)), assertz(kb_probe(9, y))"
+        )
+        .expect("assert"));
+        let fs = facts(&m, "kb_probe", 2);
+        // The rule is skipped; the integer is no text.
+        assert_eq!(fs.len(), 2);
+        assert_eq!(fs[0].text(0).as_deref(), Some("text"));
+        assert_eq!(fs[0].atom(0), None);
+        assert_eq!(fs[0].link(1), Some((Atom::new("m"), Atom::new("l"))));
+        assert_eq!(fs[1].text(0), None);
+        assert_eq!(fs[1].atom(1), Some(Atom::new("y")));
+        assert!(facts(&m, "no_such_predicate", 3).is_empty());
+    }
+}
