@@ -6,10 +6,11 @@
 //! drop by `h` before it meets any other body's box falls freely through
 //! that height: no contact can act on it before. If both `h` and the free
 //! fall of the whole run (`g t^2 / 2`) are at least [`DROP`] (2 cm, four
-//! times CRAM's 5 mm), it ends at least that far below where it started:
-//! everything it can meet afterwards is lower, restitution is 0, and
-//! nothing in a rigid world lifts it back by 1.5 cm. So it is not stable.
-//! Anything closer to something is left to the simulation.
+//! times CRAM's 5 mm), and no dynamic object lies under it within the
+//! whole run's fall, it ends at least that far below where it started:
+//! what it can land on is fixed and lower, restitution is 0, and nothing
+//! moving can lift it back by 1.5 cm. So it is not stable. Anything closer
+//! to something is left to the simulation.
 
 use super::{is_dynamic, G};
 use crate::world::{BodyId, World};
@@ -22,7 +23,11 @@ const NEAR: f64 = 0.02;
 /// Does the geometry alone prove that object `o` falls at least [`DROP`]
 /// within `seconds`? `false` means "not proved".
 pub fn clearly_falls(w: &World, o: usize, seconds: f64) -> bool {
-    is_dynamic(w, o) && fall(seconds) >= DROP && room(w, o, false, DROP) >= DROP
+    let reach = fall(seconds) + NEAR;
+    is_dynamic(w, o)
+        && fall(seconds) >= DROP
+        && room(w, o, false, DROP) >= DROP
+        && room(w, o, true, reach) >= reach
 }
 
 /// How far a body falls freely in `seconds`.

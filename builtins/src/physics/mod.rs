@@ -328,10 +328,9 @@ pub fn stable_objects_checked(
     stop: Stop,
 ) -> Result<Vec<usize>, Interrupted> {
     // A proved stable object has no dynamic neighbour within the
-    // cluster's 2 cm: fixing it does not change the others' run. A proved
-    // falling one stays out of the run only when no dynamic object lies in
-    // its way for the whole run (it could land on one and push it).
-    let reach = falling::fall(seconds) + 0.02;
+    // cluster's 2 cm, and a proved falling one no dynamic object in its way
+    // for the whole run: leaving either out of the run does not change the
+    // others'.
     let mut falls = Vec::new();
     let mut doubtful = Vec::new();
     for i in 0..w.objects.len() {
@@ -340,11 +339,9 @@ pub fn stable_objects_checked(
         }
         if falling::clearly_falls(w, i, seconds) {
             falls.push(i);
-            if falling::room(w, i, true, reach) >= reach {
-                continue;
-            }
+        } else {
+            doubtful.push(i);
         }
-        doubtful.push(i);
     }
     let mut out = stable_among(w, seconds, &doubtful, stop)?;
     out.retain(|i| !falls.contains(i));
