@@ -25,15 +25,20 @@ macro_rules! det {
     };
 }
 
+pub mod designators;
 pub mod embed;
 pub mod geometry;
+pub mod handles;
 pub mod kinematics;
 pub mod physics;
 pub mod pose;
 pub mod predicates;
+pub mod process_modules;
+pub mod projection;
 pub mod reaching;
 pub mod seeing;
 pub mod terms;
+pub mod timeline;
 pub mod world;
 
 use envision_interpreter::library::load::{self, LoadState};
@@ -71,14 +76,36 @@ pub const PRELUDE: &[(&str, &str)] = &[
         "builtins/prelude/reaching.pl",
         include_str!("../prelude/reaching.pl"),
     ),
+    (
+        "builtins/prelude/timeline.pl",
+        include_str!("../prelude/timeline.pl"),
+    ),
+    (
+        "builtins/prelude/designators.pl",
+        include_str!("../prelude/designators.pl"),
+    ),
+    (
+        "builtins/prelude/process_modules.pl",
+        include_str!("../prelude/process_modules.pl"),
+    ),
+    (
+        "builtins/prelude/plans.pl",
+        include_str!("../prelude/plans.pl"),
+    ),
 ];
 
 /// Register every predicate of this crate.
 pub fn register(db: &Database) {
+    db.register_handle_kind(Atom::new("$world"), world::snapshots::world_escape);
+    db.register_handle_kind(Atom::new("$timeline"), timeline::timeline_escape);
     db.register(WORLD);
     db.register(predicates::WORLD_PREDICATES);
     db.register(seeing::predicates::SEEING_PREDICATES);
     db.register(reaching::predicates::REACHING_PREDICATES);
+    db.register(timeline::predicates::TIMELINE_PREDICATES);
+    db.register(projection::PROJECTION_PREDICATES);
+    db.register(process_modules::PROCESS_MODULE_PREDICATES);
+    db.register(designators::DESIGNATOR_PREDICATES);
 }
 
 /// Consult [`PRELUDE`] as library predicates (call after the interpreter's

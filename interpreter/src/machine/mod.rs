@@ -25,6 +25,7 @@ pub mod copy;
 pub mod database;
 pub mod error;
 pub mod gc;
+pub mod handles;
 pub mod heap;
 pub mod unify;
 
@@ -987,9 +988,19 @@ impl Machine {
 
     /// Run until the query is proved (`Ok(true)`), fails back to its barrier
     /// (`Ok(false)`) or raises an uncaught error.
+    ///
+    /// A panic in a native (a bug of envision, never the program's fault)
+    /// is caught here and thrown as `error(system_error(Message), Name/Arity)`
+    /// naming the predicate that was running, so that `catch/3` can handle it
+    /// and the choicepoint it unwinds to restores the stacks.
     pub fn run(&mut self) -> PResult<bool> {
         loop {
-            match self.run_inner() {
+            let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| self.run_inner()))
+                .unwrap_or_else(|p| {
+                    self.pending = None;
+                    Err(PrologError::from_panic(p.as_ref()))
+                });
+            match r {
                 Ok(b) => return Ok(b),
                 Err(e) => {
                     if !self.throw(e)? {
@@ -1204,6 +1215,10 @@ impl Machine {
                 let c = culprit(self, c);
                 self.heap.compound(Atom::new("uninstantiation_error"), &[c])
             }
+            PrologError::System(msg) => {
+                let a = Cell::Atom(Atom::new(msg));
+                self.heap.compound(Atom::new("system_error"), &[a])
+            }
             PrologError::Thrown(f) => {
                 let mut v = Vec::new();
                 return copy::materialize(&mut self.heap, f, &mut v);
@@ -1237,14 +1252,21 @@ impl Machine {
         if let PrologError::Halt(_) = e {
             return Err(e);
         }
-        let ball = self.error_ball(&e);
-        let aborted = matches!(ball.root(), Cell::Atom(a) if a.name() == "$aborted");
+        let mut ball = self.error_ball(&e);
+        // Handles in the ball outlive the backtracking that unwinding does;
+        // each throw is balanced by one `Returned` or one `Dropped`.
+        self.handles_escape(&ball, handles::Escape::Carried);
+        let mut aborted = matches!(ball.root(), Cell::Atom(a) if a.name() == "$aborted");
         loop {
             let Some(i) = self.cps.len().checked_sub(1) else {
+                self.handles_escape(&ball, handles::Escape::Dropped);
                 return Err(PrologError::Thrown(ball));
             };
             match self.cps[i].kind {
-                CpKind::Barrier => return Err(PrologError::Thrown(ball)),
+                CpKind::Barrier => {
+                    self.handles_escape(&ball, handles::Escape::Dropped);
+                    return Err(PrologError::Thrown(ball));
+                }
                 CpKind::Catch { active: true } if !aborted => {
                     self.restore(i);
                     let ab = self.cps[i].args_base as usize;
@@ -1255,13 +1277,29 @@ impl Machine {
                     let mut v = Vec::new();
                     let b = copy::materialize(&mut self.heap, &ball, &mut v);
                     if self.unify(catcher, b) {
+                        // The ball's copy is on the heap again.
+                        self.handles_escape(&ball, handles::Escape::Returned);
                         self.next = cont;
                         self.cur_pred = (atoms::CATCH, 3);
-                        self.meta_call(recovery)?;
-                        if self.pending.is_none() {
-                            self.cont = self.next;
+                        match self.meta_call(recovery) {
+                            Ok(()) => {
+                                if self.pending.is_none() {
+                                    self.cont = self.next;
+                                }
+                                return Ok(true);
+                            }
+                            // A recovery that cannot start (a variable, a
+                            // number) raises its error to the catches
+                            // outside this one.
+                            Err(e) => {
+                                self.pending = None;
+                                ball = self.error_ball(&e);
+                                self.handles_escape(&ball, handles::Escape::Carried);
+                                aborted =
+                                    matches!(ball.root(), Cell::Atom(a) if a.name() == "$aborted");
+                                continue;
+                            }
                         }
-                        return Ok(true);
                     }
                     self.undo_trail(mark);
                 }
