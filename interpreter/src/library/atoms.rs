@@ -34,6 +34,7 @@ use crate::machine::error::{PResult, PrologError};
 use crate::machine::{Heap, Machine};
 use crate::reader::lexer::{Lexer, TokenKind};
 use crate::reader::{ReadError, ReadTerm, Reader};
+use crate::term::chars::is_symbol_char;
 use crate::term::write::{format_float, write_term, WriteOptions};
 use crate::term::{atoms, Atom, Cell, Store};
 use num_bigint::BigInt;
@@ -1434,16 +1435,6 @@ fn ct_char_arg(ct: Ct) -> bool {
         ct,
         Ct::LowerU | Ct::UpperL | Ct::ToLower | Ct::ToUpper | Ct::Paren
     )
-}
-
-/// The symbol characters of the reader (ISO 6.5.1 plus the non-ASCII
-/// symbols SWI-Prolog glues into symbol atoms).
-fn is_symbol_char(c: char) -> bool {
-    if c.is_ascii() {
-        "+-*/\\^<>=~:.?@#&$".contains(c)
-    } else {
-        !c.is_alphanumeric() && !c.is_whitespace() && !c.is_control()
-    }
 }
 
 /// The zeros of the Unicode decimal digits (category Nd): each begins a

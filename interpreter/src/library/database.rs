@@ -30,6 +30,7 @@ use crate::machine::database::{
 use crate::machine::error::{Culprit, PResult, PrologError};
 use crate::machine::Machine;
 use crate::reader::{OpTable, OpType};
+use crate::term::chars::is_symbol_char;
 use crate::term::write::{write_term, WriteOptions};
 use crate::term::{atoms, Atom, Cell, FlatTerm, Store};
 use std::any::Any;
@@ -929,10 +930,6 @@ struct Portray<'a> {
     out: String,
     /// Column of the output stream where the text starts.
     col0: usize,
-}
-
-fn is_symbol_char(c: char) -> bool {
-    "#$&*+-./:<=>?@\\^~".contains(c)
 }
 
 impl Portray<'_> {

@@ -12,6 +12,7 @@
 //! clause; text that ends inside a quoted item or a block comment is
 //! [`LexError::Incomplete`], so that the REPL can ask for another line.
 
+use crate::term::chars::is_symbol_char;
 use crate::term::{atoms, Atom};
 use nom::branch::alt;
 use nom::bytes::complete::{tag, take_till, take_until, take_while, take_while1};
@@ -211,34 +212,6 @@ pub fn skip_to_end(text: &str, from: usize) -> Option<usize> {
 /// Layout characters (6.4.1); a byte-order mark counts as layout too.
 fn is_layout(c: char) -> bool {
     c.is_whitespace() || c == '\u{feff}'
-}
-
-/// Symbol characters (6.5.1); other non-ASCII punctuation and mathematical
-/// symbols count too, as in SWI-Prolog.
-fn is_symbol_char(c: char) -> bool {
-    if c.is_ascii() {
-        matches!(
-            c,
-            '+' | '-'
-                | '*'
-                | '/'
-                | '\\'
-                | '^'
-                | '<'
-                | '>'
-                | '='
-                | '~'
-                | ':'
-                | '.'
-                | '?'
-                | '@'
-                | '#'
-                | '&'
-                | '$'
-        )
-    } else {
-        !c.is_alphanumeric() && !is_layout(c) && !c.is_control()
-    }
 }
 
 /// Characters that go on a letter-digit name or a variable (6.4.2, 6.4.3).

@@ -3,6 +3,7 @@
 
 pub mod atom;
 pub mod cell;
+pub mod chars;
 pub mod flat;
 pub mod store;
 pub mod write;

@@ -14,6 +14,7 @@ use super::atom::{atoms, Atom};
 use super::cell::Cell;
 use super::store::Store;
 use crate::reader::{OpTable, OpType};
+use crate::term::chars::{is_format_char, is_symbol_char};
 use rustc_hash::FxHashMap;
 
 /// How a term is written: the options of `write_term/2` that the writer
@@ -135,18 +136,6 @@ pub fn write_term<S: Store>(
 // ---------------------------------------------------------------------------
 // Character classes (SWI-Prolog's pl-ctype table, extended to Unicode).
 
-/// A symbol character: the ASCII ones of ISO 6.4.2 plus, beyond Latin-1's
-/// letters, the Unicode symbols and punctuation SWI-Prolog also glues into
-/// symbol atoms (`∀`, `→`, `😀`).
-fn is_symbol_char(c: char) -> bool {
-    match c {
-        '#' | '$' | '&' | '*' | '+' | '-' | '.' | '/' | ':' | '<' | '=' | '>' | '?' | '@'
-        | '\\' | '^' | '~' => true,
-        _ if (c as u32) < 0xa1 => false,
-        _ => !c.is_alphanumeric() && !c.is_whitespace() && !c.is_control() && !is_format_char(c),
-    }
-}
-
 /// Letters, digits and `_`: what may follow the first character of a name.
 fn is_id_continue(c: char) -> bool {
     c == '_' || c.is_alphanumeric()
@@ -160,14 +149,6 @@ fn is_atom_start(c: char) -> bool {
     } else {
         c.is_alphabetic() && !c.is_uppercase()
     }
-}
-
-/// Invisible formatting characters that SWI-Prolog escapes in quoted text.
-/// U+00AD (soft hyphen) is not among them: SWI prints it as is.
-fn is_format_char(c: char) -> bool {
-    matches!(c as u32,
-        0x200b..=0x200f | 0x202a..=0x202e | 0x2060..=0x2064 | 0x2066..=0x206f
-        | 0xfeff | 0xfff9..=0xfffb)
 }
 
 /// Must `c` be written as an escape sequence inside quotes?
