@@ -114,60 +114,60 @@ fn ne(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
 
 /// This file's table.
 pub const ARITH: &[Builtin] = &[
-    Builtin {
-        name: "is",
-        arity: 2,
-        func: Det(is),
-        modes: "?number, +evaluable",
-        doc: "X is the value of the arithmetic expression.",
-        iso: true,
-    },
-    Builtin {
-        name: "<",
-        arity: 2,
-        func: Det(lt),
-        modes: "+evaluable, +evaluable",
-        doc: "Arithmetic less than.",
-        iso: true,
-    },
-    Builtin {
-        name: ">",
-        arity: 2,
-        func: Det(gt),
-        modes: "+evaluable, +evaluable",
-        doc: "Arithmetic greater than.",
-        iso: true,
-    },
-    Builtin {
-        name: "=<",
-        arity: 2,
-        func: Det(le),
-        modes: "+evaluable, +evaluable",
-        doc: "Arithmetic less than or equal.",
-        iso: true,
-    },
-    Builtin {
-        name: ">=",
-        arity: 2,
-        func: Det(ge),
-        modes: "+evaluable, +evaluable",
-        doc: "Arithmetic greater than or equal.",
-        iso: true,
-    },
-    Builtin {
-        name: "=:=",
-        arity: 2,
-        func: Det(eq),
-        modes: "+evaluable, +evaluable",
-        doc: "Arithmetic equality.",
-        iso: true,
-    },
-    Builtin {
-        name: "=\\=",
-        arity: 2,
-        func: Det(ne),
-        modes: "+evaluable, +evaluable",
-        doc: "Arithmetic inequality.",
-        iso: true,
-    },
+    builtin!(
+        "is",
+        2,
+        Det(is),
+        "?number, +evaluable",
+        "X is the value of the arithmetic expression.",
+        true
+    ),
+    builtin!(
+        "<",
+        2,
+        Det(lt),
+        "+evaluable, +evaluable",
+        "Arithmetic less than.",
+        true
+    ),
+    builtin!(
+        ">",
+        2,
+        Det(gt),
+        "+evaluable, +evaluable",
+        "Arithmetic greater than.",
+        true
+    ),
+    builtin!(
+        "=<",
+        2,
+        Det(le),
+        "+evaluable, +evaluable",
+        "Arithmetic less than or equal.",
+        true
+    ),
+    builtin!(
+        ">=",
+        2,
+        Det(ge),
+        "+evaluable, +evaluable",
+        "Arithmetic greater than or equal.",
+        true
+    ),
+    builtin!(
+        "=:=",
+        2,
+        Det(eq),
+        "+evaluable, +evaluable",
+        "Arithmetic equality.",
+        true
+    ),
+    builtin!(
+        "=\\=",
+        2,
+        Det(ne),
+        "+evaluable, +evaluable",
+        "Arithmetic inequality.",
+        true
+    ),
 ];

@@ -159,158 +159,144 @@ pub const CALLS: &[Builtin] = call_entries!(1, 2, 3, 4, 5, 6, 7, 8);
 
 /// The control table.
 pub const CONTROL: &[Builtin] = &[
-    Builtin {
-        name: ",",
-        arity: 2,
-        func: Det(control_construct),
-        modes: "+callable, +callable",
-        doc: "Conjunction.",
-        iso: true,
-    },
-    Builtin {
-        name: ";",
-        arity: 2,
-        func: Det(control_construct),
-        modes: "+callable, +callable",
-        doc: "Disjunction (or if-then-else).",
-        iso: true,
-    },
-    Builtin {
-        name: "|",
-        arity: 2,
-        func: Det(control_construct),
-        modes: "+callable, +callable",
-        doc: "Disjunction.",
-        iso: false,
-    },
-    Builtin {
-        name: "->",
-        arity: 2,
-        func: Det(control_construct),
-        modes: "+callable, +callable",
-        doc: "If-then.",
-        iso: true,
-    },
-    Builtin {
-        name: "*->",
-        arity: 2,
-        func: Det(control_construct),
-        modes: "+callable, +callable",
-        doc: "Soft-cut.",
-        iso: false,
-    },
-    Builtin {
-        name: "\\+",
-        arity: 1,
-        func: Det(control_construct),
-        modes: "+callable",
-        doc: "Negation as failure.",
-        iso: true,
-    },
-    Builtin {
-        name: "not",
-        arity: 1,
-        func: Det(not1),
-        modes: "+callable",
-        doc: "Negation as failure (same as \\+).",
-        iso: false,
-    },
-    Builtin {
-        name: "!",
-        arity: 0,
-        func: Det(cut0),
-        modes: "",
-        doc: "Cut (local when meta-called).",
-        iso: true,
-    },
-    Builtin {
-        name: "catch",
-        arity: 3,
-        func: Det(catch3),
-        modes: "+callable, ?term, +callable",
-        doc: "Run Goal; if it throws a ball unifying with Catcher, run Recovery.",
-        iso: true,
-    },
-    Builtin {
-        name: "$catch_exit",
-        arity: 1,
-        func: Det(catch_exit),
-        modes: "+integer",
-        doc: "Internal: the goal of a catch/3 exited.",
-        iso: false,
-    },
-    Builtin {
-        name: "throw",
-        arity: 1,
-        func: Det(throw1),
-        modes: "+term",
-        doc: "Raise an exception.",
-        iso: true,
-    },
-    Builtin {
-        name: "halt",
-        arity: 0,
-        func: Det(halt0),
-        modes: "",
-        doc: "Leave envision.",
-        iso: true,
-    },
-    Builtin {
-        name: "halt",
-        arity: 1,
-        func: Det(halt1),
-        modes: "+integer",
-        doc: "Leave envision with an exit status.",
-        iso: true,
-    },
-    Builtin {
-        name: "$findall_start",
-        arity: 1,
-        func: Det(findall_start),
-        modes: "-integer",
-        doc: "Internal: open a findall bag.",
-        iso: false,
-    },
-    Builtin {
-        name: "$findall_add",
-        arity: 2,
-        func: Det(findall_add),
-        modes: "+integer, +term",
-        doc: "Internal: add a copy to a bag, then fail.",
-        iso: false,
-    },
-    Builtin {
-        name: "$findall_collect",
-        arity: 3,
-        func: Det(findall_collect),
-        modes: "+integer, -list, ?term",
-        doc: "Internal: close a bag into a list.",
-        iso: false,
-    },
-    Builtin {
-        name: "$findall_drop",
-        arity: 1,
-        func: Det(findall_drop),
-        modes: "+integer",
-        doc: "Internal: drop a bag.",
-        iso: false,
-    },
-    Builtin {
-        name: "$cp_height",
-        arity: 1,
-        func: Det(cp_height),
-        modes: "-integer",
-        doc: "Internal: the choicepoint height.",
-        iso: false,
-    },
-    Builtin {
-        name: "$cut_to",
-        arity: 1,
-        func: Det(cut_to),
-        modes: "+integer",
-        doc: "Internal: cut to a choicepoint height.",
-        iso: false,
-    },
+    builtin!(
+        ",",
+        2,
+        Det(control_construct),
+        "+callable, +callable",
+        "Conjunction.",
+        true
+    ),
+    builtin!(
+        ";",
+        2,
+        Det(control_construct),
+        "+callable, +callable",
+        "Disjunction (or if-then-else).",
+        true
+    ),
+    builtin!(
+        "|",
+        2,
+        Det(control_construct),
+        "+callable, +callable",
+        "Disjunction.",
+        false
+    ),
+    builtin!(
+        "->",
+        2,
+        Det(control_construct),
+        "+callable, +callable",
+        "If-then.",
+        true
+    ),
+    builtin!(
+        "*->",
+        2,
+        Det(control_construct),
+        "+callable, +callable",
+        "Soft-cut.",
+        false
+    ),
+    builtin!(
+        "\\+",
+        1,
+        Det(control_construct),
+        "+callable",
+        "Negation as failure.",
+        true
+    ),
+    builtin!(
+        "not",
+        1,
+        Det(not1),
+        "+callable",
+        "Negation as failure (same as \\+).",
+        false
+    ),
+    builtin!("!", 0, Det(cut0), "", "Cut (local when meta-called).", true),
+    builtin!(
+        "catch",
+        3,
+        Det(catch3),
+        "+callable, ?term, +callable",
+        "Run Goal; if it throws a ball unifying with Catcher, run Recovery.",
+        true
+    ),
+    builtin!(
+        "$catch_exit",
+        1,
+        Det(catch_exit),
+        "+integer",
+        "Internal: the goal of a catch/3 exited.",
+        false
+    ),
+    builtin!(
+        "throw",
+        1,
+        Det(throw1),
+        "+term",
+        "Raise an exception.",
+        true
+    ),
+    builtin!("halt", 0, Det(halt0), "", "Leave envision.", true),
+    builtin!(
+        "halt",
+        1,
+        Det(halt1),
+        "+integer",
+        "Leave envision with an exit status.",
+        true
+    ),
+    builtin!(
+        "$findall_start",
+        1,
+        Det(findall_start),
+        "-integer",
+        "Internal: open a findall bag.",
+        false
+    ),
+    builtin!(
+        "$findall_add",
+        2,
+        Det(findall_add),
+        "+integer, +term",
+        "Internal: add a copy to a bag, then fail.",
+        false
+    ),
+    builtin!(
+        "$findall_collect",
+        3,
+        Det(findall_collect),
+        "+integer, -list, ?term",
+        "Internal: close a bag into a list.",
+        false
+    ),
+    builtin!(
+        "$findall_drop",
+        1,
+        Det(findall_drop),
+        "+integer",
+        "Internal: drop a bag.",
+        false
+    ),
+    builtin!(
+        "$cp_height",
+        1,
+        Det(cp_height),
+        "-integer",
+        "Internal: the choicepoint height.",
+        false
+    ),
+    builtin!(
+        "$cut_to",
+        1,
+        Det(cut_to),
+        "+integer",
+        "Internal: cut to a choicepoint height.",
+        false
+    ),
 ];
 
 fn not1(m: &mut Machine, args: &[Cell]) -> PResult<bool> {

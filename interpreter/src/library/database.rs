@@ -254,7 +254,11 @@ fn candidate(c: &Clause, key: Key) -> bool {
 /// Is `p` a user predicate that exists (`current_predicate/1`): not built
 /// in, and with clauses or declared dynamic.
 fn is_user_pred(p: &Predicate) -> bool {
-    !p.is_builtin() && (p.is_dynamic() || !p.clauses.load().is_empty())
+    // A name that starts with `$` is the system's (the libraries' own
+    // dynamic tables, such as plunit's), as SWI-Prolog's listing/0 hides it.
+    !p.is_builtin()
+        && !p.name.name().starts_with('$')
+        && (p.is_dynamic() || !p.clauses.load().is_empty())
 }
 
 /// A flat term `name(args...)` of atomic arguments (no big integers or
@@ -1617,110 +1621,110 @@ fn listing1(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
 
 /// This file's table.
 pub const DATABASE: &[Builtin] = &[
-    Builtin {
-        name: "asserta",
-        arity: 1,
-        func: Det(asserta1),
-        modes: "+clause",
-        doc: "Add a clause before the other clauses of its predicate.",
-        iso: true,
-    },
-    Builtin {
-        name: "assertz",
-        arity: 1,
-        func: Det(assertz1),
-        modes: "+clause",
-        doc: "Add a clause after the other clauses of its predicate.",
-        iso: true,
-    },
-    Builtin {
-        name: "assert",
-        arity: 1,
-        func: Det(assertz1),
-        modes: "+clause",
-        doc: "Same as assertz/1.",
-        iso: false,
-    },
-    Builtin {
-        name: "retract",
-        arity: 1,
-        func: NonDet(retract1),
-        modes: "+clause",
-        doc: "Remove a clause that unifies with Clause; more on backtracking.",
-        iso: true,
-    },
-    Builtin {
-        name: "retractall",
-        arity: 1,
-        func: Det(retractall1),
-        modes: "+callable",
-        doc: "Remove every clause whose head unifies with Head (the predicate becomes dynamic).",
-        iso: true,
-    },
-    Builtin {
-        name: "abolish",
-        arity: 1,
-        func: Det(abolish1),
-        modes: "+predicate_indicator",
-        doc: "Remove a user predicate: its clauses and its properties.",
-        iso: true,
-    },
-    Builtin {
-        name: "clause",
-        arity: 2,
-        func: NonDet(clause2),
-        modes: "+callable, ?callable",
-        doc: "Head :- Body is a clause of a user predicate.",
-        iso: true,
-    },
-    Builtin {
-        name: "current_predicate",
-        arity: 1,
-        func: NonDet(current_predicate1),
-        modes: "?predicate_indicator",
-        doc: "Name/Arity is a user predicate with clauses or declared dynamic.",
-        iso: true,
-    },
-    Builtin {
-        name: "current_predicate",
-        arity: 2,
-        func: NonDet(current_predicate2),
-        modes: "?atom, ?callable",
-        doc: "Head is the most general goal of a user predicate named Name.",
-        iso: false,
-    },
-    Builtin {
-        name: "predicate_property",
-        arity: 2,
-        func: NonDet(predicate_property2),
-        modes: "?callable, ?term",
-        doc: "Property (dynamic, static, built_in, defined, number_of_clauses(N), ...) holds for Head.",
-        iso: false,
-    },
-    Builtin {
-        name: "listing",
-        arity: 0,
-        func: Det(listing0),
-        modes: "",
-        doc: "Print every user predicate.",
-        iso: false,
-    },
-    Builtin {
-        name: "listing",
-        arity: 1,
-        func: Det(listing1),
-        modes: "+spec",
-        doc: "Print the predicates named by Name, Name/Arity, a head or a list of these.",
-        iso: false,
-    },
-    Builtin {
-        name: "portray_clause",
-        arity: 1,
-        func: Det(portray_clause1),
-        modes: "+term",
-        doc: "Print a clause laid out as listing/1 does, variables named A, B, ...",
-        iso: false,
-    },
+    builtin!(
+        "asserta",
+        1,
+        Det(asserta1),
+        "+clause",
+        "Add a clause before the other clauses of its predicate.",
+        true
+    ),
+    builtin!(
+        "assertz",
+        1,
+        Det(assertz1),
+        "+clause",
+        "Add a clause after the other clauses of its predicate.",
+        true
+    ),
+    builtin!(
+        "assert",
+        1,
+        Det(assertz1),
+        "+clause",
+        "Same as assertz/1.",
+        false
+    ),
+    builtin!(
+        "retract",
+        1,
+        NonDet(retract1),
+        "+clause",
+        "Remove a clause that unifies with Clause; more on backtracking.",
+        true
+    ),
+    builtin!(
+        "retractall",
+        1,
+        Det(retractall1),
+        "+callable",
+        "Remove every clause whose head unifies with Head (the predicate becomes dynamic).",
+        true
+    ),
+    builtin!(
+        "abolish",
+        1,
+        Det(abolish1),
+        "+predicate_indicator",
+        "Remove a user predicate: its clauses and its properties.",
+        true
+    ),
+    builtin!(
+        "clause",
+        2,
+        NonDet(clause2),
+        "+callable, ?callable",
+        "Head :- Body is a clause of a user predicate.",
+        true
+    ),
+    builtin!(
+        "current_predicate",
+        1,
+        NonDet(current_predicate1),
+        "?predicate_indicator",
+        "Name/Arity is a user predicate with clauses or declared dynamic.",
+        true
+    ),
+    builtin!(
+        "current_predicate",
+        2,
+        NonDet(current_predicate2),
+        "?atom, ?callable",
+        "Head is the most general goal of a user predicate named Name.",
+        false
+    ),
+    builtin!(
+        "predicate_property",
+        2,
+        NonDet(predicate_property2),
+        "?callable, ?term",
+        "Property (dynamic, static, built_in, defined, number_of_clauses(N), ...) holds for Head.",
+        false
+    ),
+    builtin!(
+        "listing",
+        0,
+        Det(listing0),
+        "",
+        "Print every user predicate.",
+        false
+    ),
+    builtin!(
+        "listing",
+        1,
+        Det(listing1),
+        "+spec",
+        "Print the predicates named by Name, Name/Arity, a head or a list of these.",
+        false
+    ),
+    builtin!(
+        "portray_clause",
+        1,
+        Det(portray_clause1),
+        "+term",
+        "Print a clause laid out as listing/1 does, variables named A, B, ...",
+        false
+    ),
 ];
 
 #[cfg(test)]

@@ -265,140 +265,140 @@ fn tmp_file(m: &mut Machine, a: &[Cell]) -> PResult<bool> {
 
 /// This file's table.
 pub const FILES: &[Builtin] = &[
-    Builtin {
-        name: "get_time",
-        arity: 1,
-        func: Det(get_time),
-        modes: "-float",
-        doc: "The wall clock in seconds since 1970 (a float).",
-        iso: false,
-    },
-    Builtin {
-        name: "delete_file",
-        arity: 1,
-        func: Det(delete_file),
-        modes: "+file",
-        doc: "Delete a file.",
-        iso: false,
-    },
-    Builtin {
-        name: "rename_file",
-        arity: 2,
-        func: Det(rename_file),
-        modes: "+file, +file",
-        doc: "Rename (move) a file.",
-        iso: false,
-    },
-    Builtin {
-        name: "make_directory",
-        arity: 1,
-        func: Det(make_directory),
-        modes: "+directory",
-        doc: "Create a folder (its parent must exist).",
-        iso: false,
-    },
-    Builtin {
-        name: "make_directory_path",
-        arity: 1,
-        func: Det(make_directory_path),
-        modes: "+directory",
-        doc: "Create a folder and its missing parents (library(filesex)).",
-        iso: false,
-    },
-    Builtin {
-        name: "delete_directory",
-        arity: 1,
-        func: Det(delete_directory),
-        modes: "+directory",
-        doc: "Delete an empty folder.",
-        iso: false,
-    },
-    Builtin {
-        name: "directory_files",
-        arity: 2,
-        func: Det(directory_files),
-        modes: "+directory, -list",
-        doc: "The entries of a folder (with . and ..), sorted.",
-        iso: false,
-    },
-    Builtin {
-        name: "size_file",
-        arity: 2,
-        func: Det(size_file),
-        modes: "+file, -integer",
-        doc: "The size of a file in bytes.",
-        iso: false,
-    },
-    Builtin {
-        name: "time_file",
-        arity: 2,
-        func: Det(time_file),
-        modes: "+file, -float",
-        doc: "When a file was last modified, as get_time/1 counts.",
-        iso: false,
-    },
-    Builtin {
-        name: "same_file",
-        arity: 2,
-        func: Det(same_file),
-        modes: "+file, +file",
-        doc: "Both names name the same file.",
-        iso: false,
-    },
-    Builtin {
-        name: "is_absolute_file_name",
-        arity: 1,
-        func: Det(is_absolute_file_name),
-        modes: "+file",
-        doc: "The name starts at the root (or at ~).",
-        iso: false,
-    },
-    Builtin {
-        name: "file_base_name",
-        arity: 2,
-        func: Det(file_base_name),
-        modes: "+file, -atom",
-        doc: "The part of a path after its last /.",
-        iso: false,
-    },
-    Builtin {
-        name: "file_directory_name",
-        arity: 2,
-        func: Det(file_directory_name),
-        modes: "+file, -atom",
-        doc: "The folder part of a path (. for a bare name).",
-        iso: false,
-    },
-    Builtin {
-        name: "file_name_extension",
-        arity: 3,
-        func: Det(file_name_extension),
-        modes: "?atom, ?atom, ?atom",
-        doc: "Name is Base with extension Ext (split or join).",
-        iso: false,
-    },
-    Builtin {
-        name: "directory_file_path",
-        arity: 3,
-        func: Det(directory_file_path),
-        modes: "?atom, ?atom, ?atom",
-        doc: "Path is File in Dir, one / between (library(filesex)).",
-        iso: false,
-    },
-    Builtin {
-        name: "working_directory",
-        arity: 2,
-        func: Det(working_directory),
-        modes: "-atom, +atom",
-        doc: "Old is the working directory; move to New unless it is the same.",
-        iso: false,
-    },
-    Builtin {
-        name: "tmp_file",
-        arity: 2,
-        func: Det(tmp_file),
-        modes: "+atom, -atom",
-        doc: "A fresh name for a temporary file in the tmp_dir folder.",
-        iso: false,
-    },
+    builtin!(
+        "get_time",
+        1,
+        Det(get_time),
+        "-float",
+        "The wall clock in seconds since 1970 (a float).",
+        false
+    ),
+    builtin!(
+        "delete_file",
+        1,
+        Det(delete_file),
+        "+file",
+        "Delete a file.",
+        false
+    ),
+    builtin!(
+        "rename_file",
+        2,
+        Det(rename_file),
+        "+file, +file",
+        "Rename (move) a file.",
+        false
+    ),
+    builtin!(
+        "make_directory",
+        1,
+        Det(make_directory),
+        "+directory",
+        "Create a folder (its parent must exist).",
+        false
+    ),
+    builtin!(
+        "make_directory_path",
+        1,
+        Det(make_directory_path),
+        "+directory",
+        "Create a folder and its missing parents (library(filesex)).",
+        false
+    ),
+    builtin!(
+        "delete_directory",
+        1,
+        Det(delete_directory),
+        "+directory",
+        "Delete an empty folder.",
+        false
+    ),
+    builtin!(
+        "directory_files",
+        2,
+        Det(directory_files),
+        "+directory, -list",
+        "The entries of a folder (with . and ..), sorted.",
+        false
+    ),
+    builtin!(
+        "size_file",
+        2,
+        Det(size_file),
+        "+file, -integer",
+        "The size of a file in bytes.",
+        false
+    ),
+    builtin!(
+        "time_file",
+        2,
+        Det(time_file),
+        "+file, -float",
+        "When a file was last modified, as get_time/1 counts.",
+        false
+    ),
+    builtin!(
+        "same_file",
+        2,
+        Det(same_file),
+        "+file, +file",
+        "Both names name the same file.",
+        false
+    ),
+    builtin!(
+        "is_absolute_file_name",
+        1,
+        Det(is_absolute_file_name),
+        "+file",
+        "The name starts at the root (or at ~).",
+        false
+    ),
+    builtin!(
+        "file_base_name",
+        2,
+        Det(file_base_name),
+        "+file, -atom",
+        "The part of a path after its last /.",
+        false
+    ),
+    builtin!(
+        "file_directory_name",
+        2,
+        Det(file_directory_name),
+        "+file, -atom",
+        "The folder part of a path (. for a bare name).",
+        false
+    ),
+    builtin!(
+        "file_name_extension",
+        3,
+        Det(file_name_extension),
+        "?atom, ?atom, ?atom",
+        "Name is Base with extension Ext (split or join).",
+        false
+    ),
+    builtin!(
+        "directory_file_path",
+        3,
+        Det(directory_file_path),
+        "?atom, ?atom, ?atom",
+        "Path is File in Dir, one / between (library(filesex)).",
+        false
+    ),
+    builtin!(
+        "working_directory",
+        2,
+        Det(working_directory),
+        "-atom, +atom",
+        "Old is the working directory; move to New unless it is the same.",
+        false
+    ),
+    builtin!(
+        "tmp_file",
+        2,
+        Det(tmp_file),
+        "+atom, -atom",
+        "A fresh name for a temporary file in the tmp_dir folder.",
+        false
+    ),
 ];

@@ -1,6 +1,24 @@
 //! The builtin predicates, one table per file grouped as ISO 13211-1 groups
 //! them, plus the prelude written in Prolog (`prelude/*.pl`, embedded).
 
+/// One row of a builtin table: `builtin!(name, arity, Det(f) or NonDet(f),
+/// modes, doc, iso)`. Every table writes its rows with it (the world
+/// library's too: it is exported), so that a row reads the same everywhere
+/// and the fields cannot be given in another order.
+#[macro_export]
+macro_rules! builtin {
+    ($name:expr, $arity:expr, $func:expr, $modes:expr, $doc:expr, $iso:expr $(,)?) => {
+        $crate::machine::database::Builtin {
+            name: $name,
+            arity: $arity,
+            func: $func,
+            modes: $modes,
+            doc: $doc,
+            iso: $iso,
+        }
+    };
+}
+
 pub mod args;
 pub mod arith;
 pub mod arith_preds;

@@ -132,28 +132,28 @@ fn plus(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
 
 /// This file's table.
 pub const NUMBERS: &[Builtin] = &[
-    Builtin {
-        name: "between",
-        arity: 3,
-        func: NonDet(between),
-        modes: "+integer, +integer, ?integer",
-        doc: "Low =< X =< High, enumerating X; High may be inf.",
-        iso: false,
-    },
-    Builtin {
-        name: "succ",
-        arity: 2,
-        func: Det(succ),
-        modes: "?integer, ?integer",
-        doc: "Y is X + 1 over the natural numbers.",
-        iso: false,
-    },
-    Builtin {
-        name: "plus",
-        arity: 3,
-        func: Det(plus),
-        modes: "?integer, ?integer, ?integer",
-        doc: "Z is X + Y; any two determine the third.",
-        iso: false,
-    },
+    builtin!(
+        "between",
+        3,
+        NonDet(between),
+        "+integer, +integer, ?integer",
+        "Low =< X =< High, enumerating X; High may be inf.",
+        false
+    ),
+    builtin!(
+        "succ",
+        2,
+        Det(succ),
+        "?integer, ?integer",
+        "Y is X + 1 over the natural numbers.",
+        false
+    ),
+    builtin!(
+        "plus",
+        3,
+        Det(plus),
+        "?integer, ?integer, ?integer",
+        "Z is X + Y; any two determine the third.",
+        false
+    ),
 ];

@@ -19,6 +19,7 @@
 //!
 //! [`Flags`]: crate::machine::database::Flags
 
+use crate::library::args::{int as int_arg, list_items, text as text_of};
 use crate::library::database::answers;
 use crate::machine::copy;
 use crate::machine::database::{
@@ -827,45 +828,6 @@ fn garbage_collect(m: &mut Machine, _args: &[Cell]) -> PResult<bool> {
 
 // ------------------------------------------------------------- environment
 
-/// Text of an atom, string, number or code/char list (SWI's `text`).
-fn text_of(m: &Machine, c: Cell) -> PResult<String> {
-    let c = m.deref(c);
-    match c {
-        Cell::Ref(_) => Err(PrologError::Instantiation),
-        Cell::Atom(a) => Ok(a.name().to_string()),
-        Cell::Str(i) => Ok(m.heap.string(i).to_string()),
-        Cell::Int(n) => Ok(n.to_string()),
-        Cell::Big(i) => Ok(m.heap.big(i).to_string()),
-        Cell::Flt(f) => {
-            let mut s = String::new();
-            crate::term::write::format_float(f, &mut s);
-            Ok(s)
-        }
-        Cell::Lst(_) => {
-            let mut s = String::new();
-            let mut l = c;
-            while let Cell::Lst(a) = l {
-                match m.deref(m.heap.cell(a)) {
-                    Cell::Ref(_) => return Err(PrologError::Instantiation),
-                    Cell::Int(n) => match u32::try_from(n).ok().and_then(char::from_u32) {
-                        Some(ch) => s.push(ch),
-                        None => return Err(PrologError::type_err("text", c)),
-                    },
-                    Cell::Atom(x) if x.name().chars().count() == 1 => s.push_str(x.name()),
-                    _ => return Err(PrologError::type_err("text", c)),
-                }
-                l = m.deref(m.heap.cell(a + 1));
-            }
-            match l {
-                Cell::Atom(atoms::NIL) => Ok(s),
-                Cell::Ref(_) => Err(PrologError::Instantiation),
-                _ => Err(PrologError::type_err("text", c)),
-            }
-        }
-        _ => Err(PrologError::type_err("text", c)),
-    }
-}
-
 /// `getenv(Name, Value)`: fails when the variable is not set.
 fn getenv2(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     let n = text_of(m, args[0])?;
@@ -1096,15 +1058,6 @@ fn random1(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     Ok(m.unify(args[0], Cell::Flt(f)))
 }
 
-fn int_arg(m: &Machine, c: Cell) -> PResult<i64> {
-    match m.deref(c) {
-        Cell::Ref(_) => Err(PrologError::Instantiation),
-        Cell::Int(n) => Ok(n),
-        Cell::Big(_) => Err(PrologError::representation_err("max_integer")),
-        c => Err(PrologError::type_err("integer", c)),
-    }
-}
-
 /// A uniform integer in `lo..=hi` (`lo <= hi`).
 fn between_incl(m: &mut Machine, lo: i64, hi: i64) -> i64 {
     let span = (hi as i128 - lo as i128) as u128 + 1;
@@ -1153,25 +1106,6 @@ fn random3(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     }
 }
 
-/// The elements of a proper list: instantiation error for a partial list,
-/// `type_error(list, L)` for anything else.
-fn list_items(m: &Machine, l: Cell) -> PResult<Vec<Cell>> {
-    let l0 = m.deref(l);
-    let mut out = Vec::new();
-    let mut l = l0;
-    loop {
-        match l {
-            Cell::Lst(a) => {
-                out.push(m.heap.cell(a));
-                l = m.deref(m.heap.cell(a + 1));
-            }
-            Cell::Atom(atoms::NIL) => return Ok(out),
-            Cell::Ref(_) => return Err(PrologError::Instantiation),
-            _ => return Err(PrologError::type_err("list", l0)),
-        }
-    }
-}
-
 /// `random_member(X, List)`: X is a random element; fails on `[]`.
 fn random_member2(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     let items = list_items(m, args[1])?;
@@ -1211,230 +1145,230 @@ fn random_permutation2(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
 
 /// This file's table.
 pub const SYSTEM: &[Builtin] = &[
-    Builtin {
-        name: "$panic",
-        arity: 1,
-        func: Det(panic1),
-        modes: "+term",
-        doc: "A Rust panic, on purpose: tests that panics become system_error.",
-        iso: false,
-    },
-    Builtin {
-        name: "set_prolog_flag",
-        arity: 2,
-        func: Det(set_prolog_flag),
-        modes: "+atom, +term",
-        doc: "Set a Prolog flag (double_quotes, unknown, occurs_check, stack_limit, ...).",
-        iso: true,
-    },
-    Builtin {
-        name: "current_prolog_flag",
-        arity: 2,
-        func: NonDet(current_prolog_flag),
-        modes: "?atom, ?term",
-        doc: "Flag has Value; enumerates the flags when Flag is unbound.",
-        iso: true,
-    },
-    Builtin {
-        name: "prolog_flag",
-        arity: 2,
-        func: NonDet(current_prolog_flag),
-        modes: "?atom, ?term",
-        doc: "Same as current_prolog_flag/2.",
-        iso: false,
-    },
-    Builtin {
-        name: "create_prolog_flag",
-        arity: 3,
-        func: Det(create_prolog_flag),
-        modes: "+atom, +term, +list",
-        doc: "Create a new flag (or set an existing one); the options are ignored.",
-        iso: false,
-    },
-    Builtin {
-        name: "op",
-        arity: 3,
-        func: Det(op3),
-        modes: "+integer, +atom, +atom_or_atom_list",
-        doc: "Define operators (priority 0 removes them).",
-        iso: true,
-    },
-    Builtin {
-        name: "current_op",
-        arity: 3,
-        func: NonDet(current_op3),
-        modes: "?integer, ?atom, ?atom",
-        doc: "Operator is an operator of that priority and type.",
-        iso: true,
-    },
-    Builtin {
-        name: "nb_setval",
-        arity: 2,
-        func: Det(nb_setval),
-        modes: "+atom, +term",
-        doc: "Set a global variable to a copy of Value (kept on backtracking).",
-        iso: false,
-    },
-    Builtin {
-        name: "b_setval",
-        arity: 2,
-        func: Det(b_setval),
-        modes: "+atom, +term",
-        doc: "Set a global variable to Value, undone on backtracking.",
-        iso: false,
-    },
-    Builtin {
-        name: "nb_getval",
-        arity: 2,
-        func: Det(getval),
-        modes: "+atom, -term",
-        doc: "The value of a global variable.",
-        iso: false,
-    },
-    Builtin {
-        name: "b_getval",
-        arity: 2,
-        func: Det(getval),
-        modes: "+atom, -term",
-        doc: "The value of a global variable.",
-        iso: false,
-    },
-    Builtin {
-        name: "nb_current",
-        arity: 2,
-        func: NonDet(nb_current),
-        modes: "?atom, ?term",
-        doc: "Enumerate the global variables and their values.",
-        iso: false,
-    },
-    Builtin {
-        name: "statistics",
-        arity: 2,
-        func: Det(statistics2),
-        modes: "+atom, -term",
-        doc: "runtime, cputime, walltime, real_time, inferences, process_cputime, epoch, ...",
-        iso: false,
-    },
-    Builtin {
-        name: "statistics",
-        arity: 0,
-        func: Det(statistics0),
-        modes: "",
-        doc: "Print a summary of time and memory used on user_error.",
-        iso: false,
-    },
-    Builtin {
-        name: "garbage_collect",
-        arity: 0,
-        func: Det(garbage_collect),
-        modes: "",
-        doc: "Collect heap garbage now.",
-        iso: false,
-    },
-    Builtin {
-        name: "$system_init",
-        arity: 0,
-        func: Det(system_init),
-        modes: "",
-        doc: "Internal: note the start time.",
-        iso: false,
-    },
-    Builtin {
-        name: "getenv",
-        arity: 2,
-        func: Det(getenv2),
-        modes: "+text, -atom",
-        doc: "The value of an environment variable; fails when it is not set.",
-        iso: false,
-    },
-    Builtin {
-        name: "setenv",
-        arity: 2,
-        func: Det(setenv2),
-        modes: "+text, +text",
-        doc: "Set an environment variable.",
-        iso: false,
-    },
-    Builtin {
-        name: "unsetenv",
-        arity: 1,
-        func: Det(unsetenv1),
-        modes: "+text",
-        doc: "Remove an environment variable.",
-        iso: false,
-    },
-    Builtin {
-        name: "shell",
-        arity: 1,
-        func: Det(shell1),
-        modes: "+text",
-        doc: "Run a command with sh; succeed if it exits with status 0.",
-        iso: false,
-    },
-    Builtin {
-        name: "shell",
-        arity: 2,
-        func: Det(shell2),
-        modes: "+text, -integer",
-        doc: "Run a command with sh; Status is its exit status.",
-        iso: false,
-    },
-    Builtin {
-        name: "help",
-        arity: 1,
-        func: Det(help1),
-        modes: "+predicate_indicator",
-        doc: "Print the modes and documentation of the predicates Name or Name/Arity.",
-        iso: false,
-    },
-    Builtin {
-        name: "set_random",
-        arity: 1,
-        func: Det(set_random1),
-        modes: "+option",
-        doc: "seed(N) makes the random choices of this engine reproducible; seed(random) reseeds.",
-        iso: false,
-    },
-    Builtin {
-        name: "random",
-        arity: 1,
-        func: Det(random1),
-        modes: "-float",
-        doc: "A random float in the open interval (0.0, 1.0).",
-        iso: false,
-    },
-    Builtin {
-        name: "random",
-        arity: 3,
-        func: Det(random3),
-        modes: "+number, +number, -number",
-        doc: "A random integer L =< X < H (a float when L or H is one).",
-        iso: false,
-    },
-    Builtin {
-        name: "random_between",
-        arity: 3,
-        func: Det(random_between3),
-        modes: "+integer, +integer, -integer",
-        doc: "A random integer L =< X =< H.",
-        iso: false,
-    },
-    Builtin {
-        name: "random_member",
-        arity: 2,
-        func: Det(random_member2),
-        modes: "-term, +list",
-        doc: "A random element of List.",
-        iso: false,
-    },
-    Builtin {
-        name: "random_permutation",
-        arity: 2,
-        func: Det(random_permutation2),
-        modes: "?list, ?list",
-        doc: "Perm is a random permutation of List.",
-        iso: false,
-    },
+    builtin!(
+        "$panic",
+        1,
+        Det(panic1),
+        "+term",
+        "A Rust panic, on purpose: tests that panics become system_error.",
+        false
+    ),
+    builtin!(
+        "set_prolog_flag",
+        2,
+        Det(set_prolog_flag),
+        "+atom, +term",
+        "Set a Prolog flag (double_quotes, unknown, occurs_check, stack_limit, ...).",
+        true
+    ),
+    builtin!(
+        "current_prolog_flag",
+        2,
+        NonDet(current_prolog_flag),
+        "?atom, ?term",
+        "Flag has Value; enumerates the flags when Flag is unbound.",
+        true
+    ),
+    builtin!(
+        "prolog_flag",
+        2,
+        NonDet(current_prolog_flag),
+        "?atom, ?term",
+        "Same as current_prolog_flag/2.",
+        false
+    ),
+    builtin!(
+        "create_prolog_flag",
+        3,
+        Det(create_prolog_flag),
+        "+atom, +term, +list",
+        "Create a new flag (or set an existing one); the options are ignored.",
+        false
+    ),
+    builtin!(
+        "op",
+        3,
+        Det(op3),
+        "+integer, +atom, +atom_or_atom_list",
+        "Define operators (priority 0 removes them).",
+        true
+    ),
+    builtin!(
+        "current_op",
+        3,
+        NonDet(current_op3),
+        "?integer, ?atom, ?atom",
+        "Operator is an operator of that priority and type.",
+        true
+    ),
+    builtin!(
+        "nb_setval",
+        2,
+        Det(nb_setval),
+        "+atom, +term",
+        "Set a global variable to a copy of Value (kept on backtracking).",
+        false
+    ),
+    builtin!(
+        "b_setval",
+        2,
+        Det(b_setval),
+        "+atom, +term",
+        "Set a global variable to Value, undone on backtracking.",
+        false
+    ),
+    builtin!(
+        "nb_getval",
+        2,
+        Det(getval),
+        "+atom, -term",
+        "The value of a global variable.",
+        false
+    ),
+    builtin!(
+        "b_getval",
+        2,
+        Det(getval),
+        "+atom, -term",
+        "The value of a global variable.",
+        false
+    ),
+    builtin!(
+        "nb_current",
+        2,
+        NonDet(nb_current),
+        "?atom, ?term",
+        "Enumerate the global variables and their values.",
+        false
+    ),
+    builtin!(
+        "statistics",
+        2,
+        Det(statistics2),
+        "+atom, -term",
+        "runtime, cputime, walltime, real_time, inferences, process_cputime, epoch, ...",
+        false
+    ),
+    builtin!(
+        "statistics",
+        0,
+        Det(statistics0),
+        "",
+        "Print a summary of time and memory used on user_error.",
+        false
+    ),
+    builtin!(
+        "garbage_collect",
+        0,
+        Det(garbage_collect),
+        "",
+        "Collect heap garbage now.",
+        false
+    ),
+    builtin!(
+        "$system_init",
+        0,
+        Det(system_init),
+        "",
+        "Internal: note the start time.",
+        false
+    ),
+    builtin!(
+        "getenv",
+        2,
+        Det(getenv2),
+        "+text, -atom",
+        "The value of an environment variable; fails when it is not set.",
+        false
+    ),
+    builtin!(
+        "setenv",
+        2,
+        Det(setenv2),
+        "+text, +text",
+        "Set an environment variable.",
+        false
+    ),
+    builtin!(
+        "unsetenv",
+        1,
+        Det(unsetenv1),
+        "+text",
+        "Remove an environment variable.",
+        false
+    ),
+    builtin!(
+        "shell",
+        1,
+        Det(shell1),
+        "+text",
+        "Run a command with sh; succeed if it exits with status 0.",
+        false
+    ),
+    builtin!(
+        "shell",
+        2,
+        Det(shell2),
+        "+text, -integer",
+        "Run a command with sh; Status is its exit status.",
+        false
+    ),
+    builtin!(
+        "help",
+        1,
+        Det(help1),
+        "+predicate_indicator",
+        "Print the modes and documentation of the predicates Name or Name/Arity.",
+        false
+    ),
+    builtin!(
+        "set_random",
+        1,
+        Det(set_random1),
+        "+option",
+        "seed(N) makes the random choices of this engine reproducible; seed(random) reseeds.",
+        false
+    ),
+    builtin!(
+        "random",
+        1,
+        Det(random1),
+        "-float",
+        "A random float in the open interval (0.0, 1.0).",
+        false
+    ),
+    builtin!(
+        "random",
+        3,
+        Det(random3),
+        "+number, +number, -number",
+        "A random integer L =< X < H (a float when L or H is one).",
+        false
+    ),
+    builtin!(
+        "random_between",
+        3,
+        Det(random_between3),
+        "+integer, +integer, -integer",
+        "A random integer L =< X =< H.",
+        false
+    ),
+    builtin!(
+        "random_member",
+        2,
+        Det(random_member2),
+        "-term, +list",
+        "A random element of List.",
+        false
+    ),
+    builtin!(
+        "random_permutation",
+        2,
+        Det(random_permutation2),
+        "?list, ?list",
+        "Perm is a random permutation of List.",
+        false
+    ),
 ];
 
 #[cfg(test)]

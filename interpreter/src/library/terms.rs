@@ -1027,46 +1027,46 @@ macro_rules! cmp2 {
 
 /// This file's table.
 pub const TERMS: &[Builtin] = &[
-    Builtin {
-        name: "=",
-        arity: 2,
-        func: Det(unify2),
-        modes: "?term, ?term",
-        doc: "Unify the two terms (no occurs check).",
-        iso: true,
-    },
-    Builtin {
-        name: "\\=",
-        arity: 2,
-        func: Det(not_unify2),
-        modes: "@term, @term",
-        doc: "The two terms do not unify (nothing is bound).",
-        iso: true,
-    },
-    Builtin {
-        name: "unify_with_occurs_check",
-        arity: 2,
-        func: Det(unify_oc2),
-        modes: "?term, ?term",
-        doc: "Unify the two terms with the occurs check.",
-        iso: true,
-    },
-    Builtin {
-        name: "?=",
-        arity: 2,
-        func: Det(can_compare2),
-        modes: "@term, @term",
-        doc: "The terms are identical or cannot unify.",
-        iso: false,
-    },
-    Builtin {
-        name: "subsumes_term",
-        arity: 2,
-        func: Det(subsumes_term2),
-        modes: "@term, @term",
-        doc: "General can be made equal to Specific without binding Specific.",
-        iso: true,
-    },
+    builtin!(
+        "=",
+        2,
+        Det(unify2),
+        "?term, ?term",
+        "Unify the two terms (no occurs check).",
+        true
+    ),
+    builtin!(
+        "\\=",
+        2,
+        Det(not_unify2),
+        "@term, @term",
+        "The two terms do not unify (nothing is bound).",
+        true
+    ),
+    builtin!(
+        "unify_with_occurs_check",
+        2,
+        Det(unify_oc2),
+        "?term, ?term",
+        "Unify the two terms with the occurs check.",
+        true
+    ),
+    builtin!(
+        "?=",
+        2,
+        Det(can_compare2),
+        "@term, @term",
+        "The terms are identical or cannot unify.",
+        false
+    ),
+    builtin!(
+        "subsumes_term",
+        2,
+        Det(subsumes_term2),
+        "@term, @term",
+        "General can be made equal to Specific without binding Specific.",
+        true
+    ),
     cmp2!("==", eq2, "The terms are identical."),
     cmp2!("\\==", neq2, "The terms are not identical."),
     cmp2!(
@@ -1089,166 +1089,166 @@ pub const TERMS: &[Builtin] = &[
         ge2,
         "The first term is not before the second in the standard order."
     ),
-    Builtin {
-        name: "compare",
-        arity: 3,
-        func: Det(compare3),
-        modes: "?atom, @term, @term",
-        doc: "Order is <, = or > as A compares to B in the standard order.",
-        iso: true,
-    },
-    Builtin {
-        name: "functor",
-        arity: 3,
-        func: Det(functor3),
-        modes: "?term, ?atomic, ?integer",
-        doc: "Term has the name and arity; builds Term when it is unbound.",
-        iso: true,
-    },
-    Builtin {
-        name: "$arg_enum",
-        arity: 3,
-        func: NonDet(arg_enum3),
-        modes: "-integer, +compound, ?term",
-        doc: "Internal: enumerate the arguments for arg/3.",
-        iso: false,
-    },
-    Builtin {
-        name: "arg",
-        arity: 3,
-        func: Det(arg3),
-        modes: "?integer, +compound, ?term",
-        doc: "Arg is the N-th argument of Term (enumerates N when unbound).",
-        iso: true,
-    },
-    Builtin {
-        name: "=..",
-        arity: 2,
-        func: Det(univ2),
-        modes: "?term, ?list",
-        doc: "List is [Name|Arguments] of Term.",
-        iso: true,
-    },
-    Builtin {
-        name: "copy_term",
-        arity: 2,
-        func: Det(copy_term2),
-        modes: "+term, -term",
-        doc: "Copy is Term with fresh variables (sharing kept).",
-        iso: true,
-    },
-    Builtin {
-        name: "duplicate_term",
-        arity: 2,
-        func: Det(duplicate_term2),
-        modes: "+term, -term",
-        doc: "As copy_term/2.",
-        iso: false,
-    },
-    Builtin {
-        name: "setarg",
-        arity: 3,
-        func: Det(setarg3),
-        modes: "+integer, +compound, +term",
-        doc: "Replace the N-th argument of Term (undone on backtracking).",
-        iso: false,
-    },
-    Builtin {
-        name: "nb_setarg",
-        arity: 3,
-        func: Det(nb_setarg3),
-        modes: "+integer, +compound, +term",
-        doc: "Replace the N-th argument of Term with a copy of Value, for good.",
-        iso: false,
-    },
-    Builtin {
-        name: "term_variables",
-        arity: 2,
-        func: Det(term_variables2),
-        modes: "@term, -list",
-        doc: "Vars are the variables of Term in depth-first order.",
-        iso: true,
-    },
-    Builtin {
-        name: "term_variables",
-        arity: 3,
-        func: Det(term_variables3),
-        modes: "@term, -list, ?list",
-        doc: "As term_variables/2, the list ending in Tail.",
-        iso: false,
-    },
-    Builtin {
-        name: "numbervars",
-        arity: 3,
-        func: Det(numbervars3),
-        modes: "?term, +integer, ?integer",
-        doc: "Bind the variables of Term to '$VAR'(N) from Start; End is the next N.",
-        iso: false,
-    },
-    Builtin {
-        name: "msort",
-        arity: 2,
-        func: Det(msort2),
-        modes: "+list, -list",
-        doc: "Sort in the standard order, keeping duplicates.",
-        iso: false,
-    },
-    Builtin {
-        name: "sort",
-        arity: 2,
-        func: Det(sort2),
-        modes: "+list, -list",
-        doc: "Sort in the standard order, removing duplicates.",
-        iso: true,
-    },
-    Builtin {
-        name: "sort",
-        arity: 4,
-        func: Det(sort4),
-        modes: "+integer, +atom, +list, -list",
-        doc: "Sort on the Key-th argument with Order @<, @=<, @> or @>=.",
-        iso: false,
-    },
-    Builtin {
-        name: "keysort",
-        arity: 2,
-        func: Det(keysort2),
-        modes: "+list, -list",
-        doc: "Stable sort of Key-Value pairs on Key.",
-        iso: true,
-    },
-    Builtin {
-        name: "$length_enum",
-        arity: 2,
-        func: NonDet(length_enum2),
-        modes: "?list, -integer",
-        doc: "Internal: enumerate longer and longer lists for length/2.",
-        iso: false,
-    },
-    Builtin {
-        name: "length",
-        arity: 2,
-        func: Det(length2),
-        modes: "?list, ?integer",
-        doc: "List has N elements (makes or enumerates lists when open).",
-        iso: false,
-    },
-    Builtin {
-        name: "$predsort_length",
-        arity: 2,
-        func: Det(predsort_length2),
-        modes: "+list, -integer",
-        doc: "Internal: length of the list predsort/3 sorts.",
-        iso: false,
-    },
-    Builtin {
-        name: "$predsort_halve",
-        arity: 3,
-        func: Det(predsort_halve3),
-        modes: "+integer, -integer, -integer",
-        doc: "Internal: split a length in two halves.",
-        iso: false,
-    },
+    builtin!(
+        "compare",
+        3,
+        Det(compare3),
+        "?atom, @term, @term",
+        "Order is <, = or > as A compares to B in the standard order.",
+        true
+    ),
+    builtin!(
+        "functor",
+        3,
+        Det(functor3),
+        "?term, ?atomic, ?integer",
+        "Term has the name and arity; builds Term when it is unbound.",
+        true
+    ),
+    builtin!(
+        "$arg_enum",
+        3,
+        NonDet(arg_enum3),
+        "-integer, +compound, ?term",
+        "Internal: enumerate the arguments for arg/3.",
+        false
+    ),
+    builtin!(
+        "arg",
+        3,
+        Det(arg3),
+        "?integer, +compound, ?term",
+        "Arg is the N-th argument of Term (enumerates N when unbound).",
+        true
+    ),
+    builtin!(
+        "=..",
+        2,
+        Det(univ2),
+        "?term, ?list",
+        "List is [Name|Arguments] of Term.",
+        true
+    ),
+    builtin!(
+        "copy_term",
+        2,
+        Det(copy_term2),
+        "+term, -term",
+        "Copy is Term with fresh variables (sharing kept).",
+        true
+    ),
+    builtin!(
+        "duplicate_term",
+        2,
+        Det(duplicate_term2),
+        "+term, -term",
+        "As copy_term/2.",
+        false
+    ),
+    builtin!(
+        "setarg",
+        3,
+        Det(setarg3),
+        "+integer, +compound, +term",
+        "Replace the N-th argument of Term (undone on backtracking).",
+        false
+    ),
+    builtin!(
+        "nb_setarg",
+        3,
+        Det(nb_setarg3),
+        "+integer, +compound, +term",
+        "Replace the N-th argument of Term with a copy of Value, for good.",
+        false
+    ),
+    builtin!(
+        "term_variables",
+        2,
+        Det(term_variables2),
+        "@term, -list",
+        "Vars are the variables of Term in depth-first order.",
+        true
+    ),
+    builtin!(
+        "term_variables",
+        3,
+        Det(term_variables3),
+        "@term, -list, ?list",
+        "As term_variables/2, the list ending in Tail.",
+        false
+    ),
+    builtin!(
+        "numbervars",
+        3,
+        Det(numbervars3),
+        "?term, +integer, ?integer",
+        "Bind the variables of Term to '$VAR'(N) from Start; End is the next N.",
+        false
+    ),
+    builtin!(
+        "msort",
+        2,
+        Det(msort2),
+        "+list, -list",
+        "Sort in the standard order, keeping duplicates.",
+        false
+    ),
+    builtin!(
+        "sort",
+        2,
+        Det(sort2),
+        "+list, -list",
+        "Sort in the standard order, removing duplicates.",
+        true
+    ),
+    builtin!(
+        "sort",
+        4,
+        Det(sort4),
+        "+integer, +atom, +list, -list",
+        "Sort on the Key-th argument with Order @<, @=<, @> or @>=.",
+        false
+    ),
+    builtin!(
+        "keysort",
+        2,
+        Det(keysort2),
+        "+list, -list",
+        "Stable sort of Key-Value pairs on Key.",
+        true
+    ),
+    builtin!(
+        "$length_enum",
+        2,
+        NonDet(length_enum2),
+        "?list, -integer",
+        "Internal: enumerate longer and longer lists for length/2.",
+        false
+    ),
+    builtin!(
+        "length",
+        2,
+        Det(length2),
+        "?list, ?integer",
+        "List has N elements (makes or enumerates lists when open).",
+        false
+    ),
+    builtin!(
+        "$predsort_length",
+        2,
+        Det(predsort_length2),
+        "+list, -integer",
+        "Internal: length of the list predsort/3 sorts.",
+        false
+    ),
+    builtin!(
+        "$predsort_halve",
+        3,
+        Det(predsort_halve3),
+        "+integer, -integer, -integer",
+        "Internal: split a length in two halves.",
+        false
+    ),
 ];
 
 #[cfg(test)]

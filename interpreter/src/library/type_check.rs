@@ -840,30 +840,30 @@ pub const TYPE_CHECK: &[Builtin] = &[
         "Term is a finite term.",
         true
     ),
-    Builtin {
-        name: "blob",
-        arity: 2,
-        func: Det(blob2),
-        modes: "@term, ?atom",
-        doc: "Term is a blob of Type (atoms are of type text).",
-        iso: false,
-    },
-    Builtin {
-        name: "must_be",
-        arity: 2,
-        func: Det(must_be2),
-        modes: "+type, @term",
-        doc: "Term is of Type, else raise the matching error (library(error)).",
-        iso: false,
-    },
-    Builtin {
-        name: "is_of_type",
-        arity: 2,
-        func: Det(is_of_type2),
-        modes: "+type, @term",
-        doc: "Term is of Type (library(error) types).",
-        iso: false,
-    },
+    builtin!(
+        "blob",
+        2,
+        Det(blob2),
+        "@term, ?atom",
+        "Term is a blob of Type (atoms are of type text).",
+        false
+    ),
+    builtin!(
+        "must_be",
+        2,
+        Det(must_be2),
+        "+type, @term",
+        "Term is of Type, else raise the matching error (library(error)).",
+        false
+    ),
+    builtin!(
+        "is_of_type",
+        2,
+        Det(is_of_type2),
+        "+type, @term",
+        "Term is of Type (library(error) types).",
+        false
+    ),
 ];
 
 #[cfg(test)]
