@@ -29,7 +29,7 @@ use rapier3d::glamx::DVec3;
 use std::any::Any;
 
 /// Name the public predicate given as `Name/Arity` in errors.
-fn set_ctx(m: &mut Machine, c: Cell) {
+pub(crate) fn set_ctx(m: &mut Machine, c: Cell) {
     let t = m.deref(c);
     if let Some((f, 2, a)) = m.heap.functor_of(t) {
         if f == atoms::SLASH {
@@ -43,7 +43,7 @@ fn set_ctx(m: &mut Machine, c: Cell) {
 }
 
 /// The robot argument: a model of world `w`.
-fn robot(m: &Machine, w: &World, c: Cell) -> PResult<usize> {
+pub(crate) fn robot(m: &Machine, w: &World, c: Cell) -> PResult<usize> {
     match terms::target(m, w, c)? {
         Target::Model(k) => Ok(k),
         _ => Err(PrologError::type_err("model", m.deref(c))),
@@ -66,7 +66,7 @@ fn args_of(m: &Machine, c: Cell, name: &str, n: u32, what: &str) -> PResult<Vec<
 }
 
 /// `[arm(Name, BaseLink, ToolFrame), ...]` as chains of model `robot`.
-fn arms(m: &mut Machine, w: &World, robot: usize, c: Cell) -> PResult<Vec<Arm>> {
+pub(crate) fn arms(m: &mut Machine, w: &World, robot: usize, c: Cell) -> PResult<Vec<Arm>> {
     let def = w.models[robot].def.clone();
     let mut out = Vec::new();
     for it in list_items(&m.heap, c)? {
@@ -95,7 +95,7 @@ fn chain_error(m: &mut Machine, e: ChainError, spec: Cell) -> PrologError {
 }
 
 /// `[g(Name, GraspPose, PreGraspOffset), ...]`.
-fn grasps(m: &Machine, c: Cell) -> PResult<Vec<Grasp>> {
+pub(crate) fn grasps(m: &Machine, c: Cell) -> PResult<Vec<Grasp>> {
     let mut out = Vec::new();
     for it in list_items(&m.heap, c)? {
         let a = args_of(m, it, "g", 3, "grasp")?;
@@ -148,7 +148,7 @@ fn reach_objects(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
 }
 
 /// The object index of a bound object argument.
-fn object(m: &Machine, w: &World, c: Cell) -> PResult<Option<usize>> {
+pub(crate) fn object(m: &Machine, w: &World, c: Cell) -> PResult<Option<usize>> {
     Ok(match terms::target(m, w, c)? {
         Target::Object(i) => Some(i),
         _ => None,
@@ -258,7 +258,7 @@ fn look_at(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     let Some(q) = q else {
         return Ok(false);
     };
-    let md = &mut ws(m).worlds[cur].models[r];
+    let md = ws(m).worlds[cur].model_mut(r);
     let name = md.name;
     let old: Vec<(usize, f64)> = cam.joints.iter().map(|&j| (j, md.joints[j])).collect();
     cam.write(md, &q);
@@ -266,7 +266,7 @@ fn look_at(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
         if let Some(w) = m.ext::<WorldState>().worlds.get_mut(cur) {
             // By name and checked: the model may have been replaced since.
             if let Some(k) = w.find_model(name) {
-                let md = &mut w.models[k];
+                let md = w.model_mut(k);
                 for &(j, v) in &old {
                     if let Some(x) = md.joints.get_mut(j) {
                         *x = v;
@@ -290,7 +290,7 @@ fn sees(w: &World, r: usize, o: usize, cam: &Chain, flags: &PhysicsFlags) -> PRe
         return Ok(false);
     };
     let mut w2 = w.clone();
-    cam.write(&mut w2.models[r], &q);
+    cam.write(w2.model_mut(r), &q);
     let pose = cam.tip_pose(&cam.base_pose(&w2.models[r]), &q);
     let (width, height, vfov, near, far) = flags.camera;
     let camera = Camera {
