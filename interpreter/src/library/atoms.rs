@@ -34,6 +34,7 @@ use crate::machine::error::{PResult, PrologError};
 use crate::machine::{Heap, Machine};
 use crate::reader::lexer::{Lexer, TokenKind};
 use crate::reader::{ReadError, ReadTerm, Reader};
+use crate::term::chars::is_symbol_char;
 use crate::term::write::{format_float, write_term, WriteOptions};
 use crate::term::{atoms, Atom, Cell, Store};
 use num_bigint::BigInt;
@@ -1436,16 +1437,6 @@ fn ct_char_arg(ct: Ct) -> bool {
     )
 }
 
-/// The symbol characters of the reader (ISO 6.5.1 plus the non-ASCII
-/// symbols SWI-Prolog glues into symbol atoms).
-fn is_symbol_char(c: char) -> bool {
-    if c.is_ascii() {
-        "+-*/\\^<>=~:.?@#&$".contains(c)
-    } else {
-        !c.is_alphanumeric() && !c.is_whitespace() && !c.is_control()
-    }
-}
-
 /// The zeros of the Unicode decimal digits (category Nd): each begins a
 /// run of ten digits.
 const DECIMAL_ZEROS: &[u32] = &[
@@ -1806,270 +1797,270 @@ fn ctype(m: &mut Machine, args: &[Cell], st: &mut State, codes: bool) -> PResult
 
 /// This file's table.
 pub const ATOMS: &[Builtin] = &[
-    Builtin {
-        name: "atom_length",
-        arity: 2,
-        func: Det(atom_length),
-        modes: "+text, ?integer",
-        doc: "Length is the number of characters of Atom (any text).",
-        iso: true,
-    },
-    Builtin {
-        name: "atom_chars",
-        arity: 2,
-        func: Det(atom_chars),
-        modes: "?atom, ?list",
-        doc: "Chars is the list of one-character atoms of Atom.",
-        iso: true,
-    },
-    Builtin {
-        name: "atom_codes",
-        arity: 2,
-        func: Det(atom_codes),
-        modes: "?atom, ?list",
-        doc: "Codes is the list of character codes of Atom.",
-        iso: true,
-    },
-    Builtin {
-        name: "char_code",
-        arity: 2,
-        func: Det(char_code),
-        modes: "?character, ?integer",
-        doc: "Code is the character code of the one-character atom Char.",
-        iso: true,
-    },
-    Builtin {
-        name: "atom_concat",
-        arity: 3,
-        func: NonDet(atom_concat),
-        modes: "?atomic, ?atomic, ?atomic",
-        doc: "AB is A followed by B; enumerates the splits of AB when A and B are unbound.",
-        iso: true,
-    },
-    Builtin {
-        name: "sub_atom",
-        arity: 5,
-        func: NonDet(sub_atom),
-        modes: "+atom, ?integer, ?integer, ?integer, ?atom",
-        doc: "Sub is the part of Atom after Before characters, Length long, with After left.",
-        iso: true,
-    },
-    Builtin {
-        name: "number_codes",
-        arity: 2,
-        func: Det(number_codes),
-        modes: "?number, ?list",
-        doc: "Codes is the text of Number as character codes (parsed when complete).",
-        iso: true,
-    },
-    Builtin {
-        name: "number_chars",
-        arity: 2,
-        func: Det(number_chars),
-        modes: "?number, ?list",
-        doc: "Chars is the text of Number as characters (parsed when complete).",
-        iso: true,
-    },
-    Builtin {
-        name: "atom_number",
-        arity: 2,
-        func: Det(atom_number),
-        modes: "?atom, ?number",
-        doc: "Atom is the text of Number; fails if Atom is no number.",
-        iso: false,
-    },
-    Builtin {
-        name: "atom_string",
-        arity: 2,
-        func: Det(atom_string),
-        modes: "?atom, ?string",
-        doc: "Atom and String have the same text.",
-        iso: false,
-    },
-    Builtin {
-        name: "number_string",
-        arity: 2,
-        func: Det(number_string),
-        modes: "?number, ?string",
-        doc: "String is the text of Number (layout around it ignored; fails if no number).",
-        iso: false,
-    },
-    Builtin {
-        name: "term_to_atom",
-        arity: 2,
-        func: Det(term_to_atom),
-        modes: "?term, ?atom",
-        doc: "Atom is Term written quoted; parses Atom when it is bound.",
-        iso: false,
-    },
-    Builtin {
-        name: "term_string",
-        arity: 2,
-        func: Det(term_string),
-        modes: "?term, ?string",
-        doc: "String is Term written quoted; parses String when it is bound.",
-        iso: false,
-    },
-    Builtin {
-        name: "term_string",
-        arity: 3,
-        func: Det(term_string),
-        modes: "?term, ?string, +list",
-        doc: "As term_string/2 (the options are ignored).",
-        iso: false,
-    },
-    Builtin {
-        name: "atom_to_term",
-        arity: 3,
-        func: Det(atom_to_term),
-        modes: "+text, -term, -list",
-        doc: "Parse Atom into Term; Bindings is the list of 'Name'=Var of its variables.",
-        iso: false,
-    },
-    Builtin {
-        name: "read_term_from_atom",
-        arity: 3,
-        func: Det(read_term_from_atom),
-        modes: "+text, -term, +list",
-        doc: "Parse Atom into Term (options variable_names, variables, singletons).",
-        iso: false,
-    },
-    Builtin {
-        name: "upcase_atom",
-        arity: 2,
-        func: Det(upcase_atom),
-        modes: "+atomic, ?atom",
-        doc: "Upper is Atom with every letter in upper case.",
-        iso: false,
-    },
-    Builtin {
-        name: "downcase_atom",
-        arity: 2,
-        func: Det(downcase_atom),
-        modes: "+atomic, ?atom",
-        doc: "Lower is Atom with every letter in lower case.",
-        iso: false,
-    },
-    Builtin {
-        name: "string_upper",
-        arity: 2,
-        func: Det(string_upper),
-        modes: "+text, ?string",
-        doc: "Upper is the string String with every letter in upper case.",
-        iso: false,
-    },
-    Builtin {
-        name: "string_lower",
-        arity: 2,
-        func: Det(string_lower),
-        modes: "+text, ?string",
-        doc: "Lower is the string String with every letter in lower case.",
-        iso: false,
-    },
-    Builtin {
-        name: "atomic_list_concat",
-        arity: 2,
-        func: Det(atomic_list_concat2),
-        modes: "+list, ?atom",
-        doc: "Atom is the concatenation of the texts in List.",
-        iso: false,
-    },
-    Builtin {
-        name: "atomic_list_concat",
-        arity: 3,
-        func: Det(atomic_list_concat3),
-        modes: "?list, +text, ?atom",
-        doc: "Join List with Separator; split Atom at Separator when List is unbound.",
-        iso: false,
-    },
-    Builtin {
-        name: "split_string",
-        arity: 4,
-        func: Det(split_string),
-        modes: "+text, +text, +text, -list",
-        doc: "Split String at SepChars into strings stripped of PadChars.",
-        iso: false,
-    },
-    Builtin {
-        name: "string_concat",
-        arity: 3,
-        func: NonDet(string_concat),
-        modes: "?text, ?text, ?string",
-        doc: "AB is the string of A followed by B; enumerates splits when A and B are unbound.",
-        iso: false,
-    },
-    Builtin {
-        name: "text_concat",
-        arity: 3,
-        func: NonDet(text_concat),
-        modes: "?atomic, ?atomic, ?atomic",
-        doc: "As atom_concat/3, giving a string when an argument is a string.",
-        iso: false,
-    },
-    Builtin {
-        name: "string_chars",
-        arity: 2,
-        func: Det(string_chars),
-        modes: "?string, ?list",
-        doc: "Chars is the list of one-character atoms of String.",
-        iso: false,
-    },
-    Builtin {
-        name: "string_codes",
-        arity: 2,
-        func: Det(string_codes),
-        modes: "?string, ?list",
-        doc: "Codes is the list of character codes of String.",
-        iso: false,
-    },
-    Builtin {
-        name: "string_to_atom",
-        arity: 2,
-        func: Det(string_to_atom),
-        modes: "?string, ?atom",
-        doc: "String and Atom have the same text.",
-        iso: false,
-    },
-    Builtin {
-        name: "string_length",
-        arity: 2,
-        func: Det(string_length),
-        modes: "+text, ?integer",
-        doc: "Length is the number of characters of String.",
-        iso: false,
-    },
-    Builtin {
-        name: "string_code",
-        arity: 3,
-        func: NonDet(string_code),
-        modes: "?integer, +text, ?integer",
-        doc: "Code is the code of the Index-th character (1-based) of String.",
-        iso: false,
-    },
-    Builtin {
-        name: "sub_string",
-        arity: 5,
-        func: NonDet(sub_string),
-        modes: "+text, ?integer, ?integer, ?integer, ?string",
-        doc: "As sub_atom/5, with strings.",
-        iso: false,
-    },
-    Builtin {
-        name: "char_type",
-        arity: 2,
-        func: NonDet(char_type),
-        modes: "?character, ?term",
-        doc: "Char belongs to class Type (alpha, digit(W), to_lower(U), ...); enumerates.",
-        iso: false,
-    },
-    Builtin {
-        name: "code_type",
-        arity: 2,
-        func: NonDet(code_type),
-        modes: "?integer, ?term",
-        doc: "As char_type/2, for character codes.",
-        iso: false,
-    },
+    builtin!(
+        "atom_length",
+        2,
+        Det(atom_length),
+        "+text, ?integer",
+        "Length is the number of characters of Atom (any text).",
+        true
+    ),
+    builtin!(
+        "atom_chars",
+        2,
+        Det(atom_chars),
+        "?atom, ?list",
+        "Chars is the list of one-character atoms of Atom.",
+        true
+    ),
+    builtin!(
+        "atom_codes",
+        2,
+        Det(atom_codes),
+        "?atom, ?list",
+        "Codes is the list of character codes of Atom.",
+        true
+    ),
+    builtin!(
+        "char_code",
+        2,
+        Det(char_code),
+        "?character, ?integer",
+        "Code is the character code of the one-character atom Char.",
+        true
+    ),
+    builtin!(
+        "atom_concat",
+        3,
+        NonDet(atom_concat),
+        "?atomic, ?atomic, ?atomic",
+        "AB is A followed by B; enumerates the splits of AB when A and B are unbound.",
+        true
+    ),
+    builtin!(
+        "sub_atom",
+        5,
+        NonDet(sub_atom),
+        "+atom, ?integer, ?integer, ?integer, ?atom",
+        "Sub is the part of Atom after Before characters, Length long, with After left.",
+        true
+    ),
+    builtin!(
+        "number_codes",
+        2,
+        Det(number_codes),
+        "?number, ?list",
+        "Codes is the text of Number as character codes (parsed when complete).",
+        true
+    ),
+    builtin!(
+        "number_chars",
+        2,
+        Det(number_chars),
+        "?number, ?list",
+        "Chars is the text of Number as characters (parsed when complete).",
+        true
+    ),
+    builtin!(
+        "atom_number",
+        2,
+        Det(atom_number),
+        "?atom, ?number",
+        "Atom is the text of Number; fails if Atom is no number.",
+        false
+    ),
+    builtin!(
+        "atom_string",
+        2,
+        Det(atom_string),
+        "?atom, ?string",
+        "Atom and String have the same text.",
+        false
+    ),
+    builtin!(
+        "number_string",
+        2,
+        Det(number_string),
+        "?number, ?string",
+        "String is the text of Number (layout around it ignored; fails if no number).",
+        false
+    ),
+    builtin!(
+        "term_to_atom",
+        2,
+        Det(term_to_atom),
+        "?term, ?atom",
+        "Atom is Term written quoted; parses Atom when it is bound.",
+        false
+    ),
+    builtin!(
+        "term_string",
+        2,
+        Det(term_string),
+        "?term, ?string",
+        "String is Term written quoted; parses String when it is bound.",
+        false
+    ),
+    builtin!(
+        "term_string",
+        3,
+        Det(term_string),
+        "?term, ?string, +list",
+        "As term_string/2 (the options are ignored).",
+        false
+    ),
+    builtin!(
+        "atom_to_term",
+        3,
+        Det(atom_to_term),
+        "+text, -term, -list",
+        "Parse Atom into Term; Bindings is the list of 'Name'=Var of its variables.",
+        false
+    ),
+    builtin!(
+        "read_term_from_atom",
+        3,
+        Det(read_term_from_atom),
+        "+text, -term, +list",
+        "Parse Atom into Term (options variable_names, variables, singletons).",
+        false
+    ),
+    builtin!(
+        "upcase_atom",
+        2,
+        Det(upcase_atom),
+        "+atomic, ?atom",
+        "Upper is Atom with every letter in upper case.",
+        false
+    ),
+    builtin!(
+        "downcase_atom",
+        2,
+        Det(downcase_atom),
+        "+atomic, ?atom",
+        "Lower is Atom with every letter in lower case.",
+        false
+    ),
+    builtin!(
+        "string_upper",
+        2,
+        Det(string_upper),
+        "+text, ?string",
+        "Upper is the string String with every letter in upper case.",
+        false
+    ),
+    builtin!(
+        "string_lower",
+        2,
+        Det(string_lower),
+        "+text, ?string",
+        "Lower is the string String with every letter in lower case.",
+        false
+    ),
+    builtin!(
+        "atomic_list_concat",
+        2,
+        Det(atomic_list_concat2),
+        "+list, ?atom",
+        "Atom is the concatenation of the texts in List.",
+        false
+    ),
+    builtin!(
+        "atomic_list_concat",
+        3,
+        Det(atomic_list_concat3),
+        "?list, +text, ?atom",
+        "Join List with Separator; split Atom at Separator when List is unbound.",
+        false
+    ),
+    builtin!(
+        "split_string",
+        4,
+        Det(split_string),
+        "+text, +text, +text, -list",
+        "Split String at SepChars into strings stripped of PadChars.",
+        false
+    ),
+    builtin!(
+        "string_concat",
+        3,
+        NonDet(string_concat),
+        "?text, ?text, ?string",
+        "AB is the string of A followed by B; enumerates splits when A and B are unbound.",
+        false
+    ),
+    builtin!(
+        "text_concat",
+        3,
+        NonDet(text_concat),
+        "?atomic, ?atomic, ?atomic",
+        "As atom_concat/3, giving a string when an argument is a string.",
+        false
+    ),
+    builtin!(
+        "string_chars",
+        2,
+        Det(string_chars),
+        "?string, ?list",
+        "Chars is the list of one-character atoms of String.",
+        false
+    ),
+    builtin!(
+        "string_codes",
+        2,
+        Det(string_codes),
+        "?string, ?list",
+        "Codes is the list of character codes of String.",
+        false
+    ),
+    builtin!(
+        "string_to_atom",
+        2,
+        Det(string_to_atom),
+        "?string, ?atom",
+        "String and Atom have the same text.",
+        false
+    ),
+    builtin!(
+        "string_length",
+        2,
+        Det(string_length),
+        "+text, ?integer",
+        "Length is the number of characters of String.",
+        false
+    ),
+    builtin!(
+        "string_code",
+        3,
+        NonDet(string_code),
+        "?integer, +text, ?integer",
+        "Code is the code of the Index-th character (1-based) of String.",
+        false
+    ),
+    builtin!(
+        "sub_string",
+        5,
+        NonDet(sub_string),
+        "+text, ?integer, ?integer, ?integer, ?string",
+        "As sub_atom/5, with strings.",
+        false
+    ),
+    builtin!(
+        "char_type",
+        2,
+        NonDet(char_type),
+        "?character, ?term",
+        "Char belongs to class Type (alpha, digit(W), to_lower(U), ...); enumerates.",
+        false
+    ),
+    builtin!(
+        "code_type",
+        2,
+        NonDet(code_type),
+        "?integer, ?term",
+        "As char_type/2, for character codes.",
+        false
+    ),
 ];
 
 #[cfg(test)]
