@@ -8,26 +8,48 @@
 //! predicate's current snapshot without the clauses retracted from it (the
 //! logical update view, ISO 7.5.4). A retracted clause can stay in a long
 //! clause list, stamped dead, until the list is compacted, so reading the
-//! raw store would still see it. Only facts count: a clause with a body is
-//! a rule, which the world library cannot run from inside a native.
+//! raw store would still see it. Facts are read straight from that
+//! snapshot; a predicate that also has rules (a KB's `grasp(mug, N, P, O)
+//! :- grasp(cup, N, P, O)`, a test's counting probe) is called instead, in
+//! an engine of its own on the same program (a nested query in the
+//! caller's engine could move the caller's heap cells under it), and its
+//! answers are what it gives. Such an engine sees the program and the
+//! flags, not the caller's worlds or globals; a rule that raises gives no
+//! answers.
 
+use envision_interpreter::library::type_check::list_items;
 use envision_interpreter::machine::compile::Clause;
 use envision_interpreter::machine::copy;
-use envision_interpreter::{Atom, Cell, Machine, Store};
+use envision_interpreter::{Atom, Cell, FlatTerm, Machine, Store};
 use std::sync::atomic::Ordering;
 use std::sync::Arc;
 
+/// Where a fact's term lives.
+enum Source {
+    /// A fact clause of the predicate's snapshot.
+    Clause(Arc<Clause>),
+    /// An answer of a call (the predicate has rules).
+    Answer(FlatTerm),
+}
+
 /// One fact of a KB predicate.
 pub struct Fact {
-    clause: Arc<Clause>,
-    /// Address of the first argument in the clause's term.
+    source: Source,
+    /// Address of the first argument in the term.
     args: u32,
 }
 
 impl Fact {
-    /// Argument `i` (from 0) as a cell of the clause's own term.
+    fn term(&self) -> &FlatTerm {
+        match &self.source {
+            Source::Clause(c) => &c.term,
+            Source::Answer(t) => t,
+        }
+    }
+
+    /// Argument `i` (from 0) as a cell of the fact's own term.
     fn arg(&self, i: u32) -> Cell {
-        let t = &self.clause.term;
+        let t = self.term();
         t.deref(t.cell(self.args + i))
     }
 
@@ -43,14 +65,14 @@ impl Fact {
     pub fn text(&self, i: u32) -> Option<String> {
         match self.arg(i) {
             Cell::Atom(a) => Some(a.name().to_string()),
-            Cell::Str(s) => Some(self.clause.term.string(s).to_string()),
+            Cell::Str(s) => Some(self.term().string(s).to_string()),
             _ => None,
         }
     }
 
     /// Argument `i` when it is `link(Model, Link)` of two atoms.
     pub fn link(&self, i: u32) -> Option<(Atom, Atom)> {
-        let t = &self.clause.term;
+        let t = self.term();
         let (f, 2, a) = t.functor_of(self.arg(i))? else {
             return None;
         };
@@ -68,7 +90,7 @@ impl Fact {
     /// read from the returned compound.
     pub fn to_heap(&self, m: &mut Machine) -> Cell {
         let mut vars = Vec::new();
-        copy::materialize(&mut m.heap, &self.clause.term, &mut vars)
+        copy::materialize(&mut m.heap, self.term(), &mut vars)
     }
 
     /// The address of argument `i` of a compound that [`Fact::to_heap`]
@@ -81,8 +103,9 @@ impl Fact {
     }
 }
 
-/// The facts of `name/arity` visible now, in clause order; none when the
-/// KB does not define the predicate.
+/// The facts of `name/arity` visible now, in clause order (or the answers
+/// of a call, when the predicate has rules); none when the KB does not
+/// define the predicate.
 pub fn facts(m: &Machine, name: &str, arity: u32) -> Vec<Fact> {
     let Some(p) = m.db.lookup(Atom::new(name), arity) else {
         return Vec::new();
@@ -99,16 +122,46 @@ pub fn facts(m: &Machine, name: &str, arity: u32) -> Vec<Fact> {
         let Some((f, k, a)) = t.functor_of(t.cells[0]) else {
             continue;
         };
-        // A rule's term is `Head :- Body`.
+        // A rule's term is `Head :- Body`: only a call answers for it.
         if k != arity || f.name() != name {
-            continue;
+            return answers(m, name, arity);
         }
         out.push(Fact {
-            clause: c.clone(),
+            source: Source::Clause(c.clone()),
             args: a,
         });
     }
     out
+}
+
+/// The answers of `name(X1, ..., Xn)` in an engine of its own on `m`'s
+/// program: `findall/3` there, each answer copied out.
+fn answers(m: &Machine, name: &str, arity: u32) -> Vec<Fact> {
+    let mut sub = Machine::new(m.db.clone());
+    let vars: Vec<Cell> = (0..arity).map(|_| sub.heap.new_var()).collect();
+    let t = sub.heap.compound(Atom::new(name), &vars);
+    let l = sub.heap.new_var();
+    let g = sub.heap.compound(Atom::new("findall"), &[t, t, l]);
+    // The list's cell survives the collector in the roots.
+    sub.roots.push(l);
+    if !matches!(sub.solve_once(g), Ok(true)) {
+        return Vec::new();
+    }
+    let l = sub.roots[0];
+    let Ok(items) = list_items(&sub.heap, l) else {
+        return Vec::new();
+    };
+    items
+        .into_iter()
+        .filter_map(|it| {
+            let ft = copy::flat_of(&sub.heap, it);
+            let (_, _, a) = ft.functor_of(ft.cells[0])?;
+            Some(Fact {
+                source: Source::Answer(ft),
+                args: a,
+            })
+        })
+        .collect()
 }
 
 /// The facts of `name/arity` whose first argument is the atom `first`.
@@ -152,7 +205,7 @@ mod tests {
     }
 
     #[test]
-    fn rules_are_not_facts_and_arguments_read_as_they_are() {
+    fn rules_are_called_and_arguments_read_as_they_are() {
         let mut m = engine().expect("engine");
         assert!(holds(
             &mut m,
@@ -160,8 +213,14 @@ mod tests {
         )
         .expect("assert"));
         let fs = facts(&m, "kb_probe", 2);
-        // The rule is skipped; the integer is no text.
-        assert_eq!(fs.len(), 2);
+        // The rule is called: its answer comes in clause order.
+        assert_eq!(fs.len(), 3);
+        assert_eq!(fs[1].atom(0), Some(Atom::new("rule")));
+        let fs: Vec<Fact> = fs
+            .into_iter()
+            .filter(|f| f.atom(0) != Some(Atom::new("rule")))
+            .collect();
+        // The integer is no text.
         assert_eq!(fs[0].text(0).as_deref(), Some("text"));
         assert_eq!(fs[0].atom(0), None);
         assert_eq!(fs[0].link(1), Some((Atom::new("m"), Atom::new("l"))));

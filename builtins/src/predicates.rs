@@ -16,7 +16,7 @@ use crate::terms::{self, atom, num, text};
 use crate::world::meshes::{self, MeshError};
 use crate::world::objects::{Attachment, Model, Object};
 use crate::world::shapes::{mesh_part, primitive_part, Geometry, ShapeSpec};
-use crate::world::snapshots::WorldState;
+use crate::world::snapshots::{self, WorldState};
 use crate::world::urdf::{self, UrdfError};
 use crate::world::{BodyId, Target, World};
 use envision_interpreter::library::load::{self, LoadState};
@@ -651,12 +651,49 @@ fn set_current_world(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     Ok(true)
 }
 
-/// `world_copy(+W0, -W1)`.
+/// `world_copy(+W0, -W1)`: a copy-on-write copy, owned by the trail
+/// (reclaimed on backtracking over this call unless its handle escaped;
+/// `crate::handles` has the rule).
 fn world_copy(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     let w = terms::world(m, args[0])?;
-    let c = ws(m).copy(w);
+    let c = snapshots::copy(m, w);
     let t = terms::world_term(m, c);
     Ok(m.unify(args[1], t))
+}
+
+/// `world_free(+W)`: reclaim a world now, whoever holds its handle (for
+/// worlds kept by `assert/1`, `nb_setval/2` or a flag).
+fn world_free(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
+    if let Cell::Ref(_) = m.deref(args[0]) {
+        return Err(PrologError::Instantiation);
+    }
+    let w = terms::world(m, args[0])?;
+    if w == 0 || w == ws(m).current {
+        return Err(PrologError::permission_err(
+            "free",
+            "world",
+            m.deref(args[0]),
+        ));
+    }
+    ws(m).worlds.free(w);
+    Ok(true)
+}
+
+/// `world_statistics(-Stats)`: `[live(N), created(C), reclaimed(R),
+/// kept(K)]` for this engine's worlds.
+fn world_statistics(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
+    let s = ws(m).worlds.stats();
+    let mut cells = Vec::with_capacity(4);
+    for (k, v) in [
+        ("live", s.live as i64),
+        ("created", s.created as i64),
+        ("reclaimed", s.reclaimed as i64),
+        ("kept", s.kept as i64),
+    ] {
+        cells.push(m.heap.compound(Atom::new(k), &[Cell::Int(v)]));
+    }
+    let l = m.heap.list(&cells);
+    Ok(m.unify(args[0], l))
 }
 
 /// `simulate(+W, +Seconds)`: runs physics on W itself; backtrackable like
@@ -672,9 +709,17 @@ fn simulate1(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     simulate_in(m, w, args[0])
 }
 
-fn simulate_in(m: &mut Machine, w: usize, secs: Cell) -> PResult<bool> {
-    let secs = terms::non_negative(m, secs)?;
-    let moved = physics::run(&ws(m).worlds[w], secs, None);
+fn simulate_in(m: &mut Machine, w: usize, seconds: Cell) -> PResult<bool> {
+    let secs = terms::non_negative(m, seconds)?;
+    if secs > physics::MAX_SIMULATE_SECONDS {
+        return Err(PrologError::domain_err(
+            "simulated_seconds",
+            m.deref(seconds),
+        ));
+    }
+    let stop = m.interrupt.clone();
+    let moved =
+        physics::run(&ws(m).worlds[w], secs, None, Some(&stop)).map_err(|e| aborted(m, e))?;
     let world = &mut ws(m).worlds[w];
     let mut undo = Vec::with_capacity(moved.len());
     for (i, before, after) in moved {
@@ -787,6 +832,15 @@ fn above(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     })
 }
 
+/// Long native work (a physics run, a picture) stopped by Ctrl-C: the flag
+/// is taken down and the query aborts, as the machine's own poll does
+/// (`% Execution Aborted`).
+pub(crate) fn aborted(m: &mut Machine, e: physics::Interrupted) -> PrologError {
+    m.interrupt
+        .store(false, std::sync::atomic::Ordering::Relaxed);
+    e.into()
+}
+
 /// `'$stable'(?W, ?O, -List)`: the stable objects (just `[O]` or `[]` when
 /// O is given).
 fn stable_list(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
@@ -794,16 +848,19 @@ fn stable_list(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     let wi = terms::world(m, args[0])?;
     let secs = ws(m).flags.stable_time;
     let o = m.deref(args[1]);
+    let stop = m.interrupt.clone();
     let cells = with_world_ref(m, wi, |m, w| -> PResult<Vec<Cell>> {
         match o {
-            Cell::Ref(_) => Ok(physics::stable_objects(w, secs)
+            Cell::Ref(_) => Ok(physics::stable_objects_checked(w, secs, Some(&stop))
+                .map_err(|e| aborted(m, e))?
                 .into_iter()
                 .map(|i| Cell::Atom(w.objects[i].name))
                 .collect()),
             _ => {
                 let t = terms::target(m, w, o)?;
                 let ok = match t {
-                    Target::Object(i) => physics::stable(w, i, secs),
+                    Target::Object(i) => physics::stable_checked(w, i, secs, Some(&stop))
+                        .map_err(|e| aborted(m, e))?,
                     _ => true,
                 };
                 Ok(if ok { vec![o] } else { Vec::new() })
@@ -953,7 +1010,13 @@ fn set_physics_flag(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
         return Err(PrologError::Instantiation);
     }
     match name.name() {
-        "stable_time" => ws(m).flags.stable_time = terms::positive(m, v)?,
+        "stable_time" => {
+            let t = terms::positive(m, v)?;
+            if t > physics::MAX_STABLE_TIME {
+                return Err(PrologError::domain_err("stable_time", v));
+            }
+            ws(m).flags.stable_time = t;
+        }
         "contact_tolerance" => ws(m).flags.contact_tolerance = terms::non_negative(m, v)?,
         "visibility_threshold" => {
             let x = num(m, v)?;
@@ -1201,14 +1264,28 @@ pub const WORLD_PREDICATES: &[Builtin] = &[
         2,
         world_copy,
         "+world, -world",
-        "A copy of a world; changing one never changes the other."
+        "A copy-on-write copy of a world (changing one never changes the other). It is reclaimed when backtracking undoes this call, unless its handle escaped: carried in a findall/3 answer or a caught ball it lives until backtracking over that findall/catch; asserted, nb_setval'd or in a flag it lives until world_free/1. A reclaimed world's handle is existence_error(world, W)."
+    ),
+    det!(
+        "world_free",
+        1,
+        world_free,
+        "+world",
+        "Reclaim a world now (not the current world nor '$world'(0)); its handle is then existence_error(world, W)."
+    ),
+    det!(
+        "world_statistics",
+        1,
+        world_statistics,
+        "-list",
+        "[live(N), created(C), reclaimed(R), kept(K)]: worlds alive, made, reclaimed, and alive until world_free/1."
     ),
     det!(
         "simulate",
         2,
         simulate,
         "+world, +number",
-        "Run the physics of a world forward; undone on backtracking."
+        "Run the physics of a world forward (at most 3600 s; Ctrl-C stops it); undone on backtracking."
     ),
     det!(
         "simulate",

@@ -128,10 +128,12 @@ fn project_one(m: &mut Machine, start: &Start, seed: u64) -> PResult<Timeline> {
     };
     let g = m.heap.compound(Atom::new("project"), &[plan, opts, tl]);
     let ok = m.solve_once(g);
+    // Taken before the reset: undoing the query's trail reclaims what it
+    // made, the timeline of `project/3` too.
+    let st = std::mem::take(m.ext::<TimelineState>());
     m.reset();
     ok?;
-    let st = std::mem::take(m.ext::<TimelineState>());
-    let shared = st.table.into_iter().flatten().next();
+    let shared = st.table.into_values().into_iter().next();
     let mut t = match shared {
         Some(s) => std::mem::take(&mut *lock(&s)),
         None => Timeline::default(),
@@ -179,11 +181,7 @@ fn project_all(m: &mut Machine, args: &[Cell], opts: Option<Cell>) -> PResult<bo
         .clamp(1, n.max(1));
     let ws = {
         let st = m.ext::<WorldState>();
-        WorldState {
-            worlds: vec![st.current_world().clone()],
-            current: 0,
-            flags: st.flags.clone(),
-        }
+        WorldState::starting_with(st.current_world().clone(), st.flags.clone())
     };
     let start = Start {
         plan: copy::flat_of(&m.heap, plan),
@@ -227,7 +225,7 @@ fn project_all(m: &mut Machine, args: &[Cell], opts: Option<Cell>) -> PResult<bo
             Some(Err(e)) => return Err(e),
             None => return Err(PrologError::Resource(Atom::new("threads"))),
         };
-        let h = m.ext::<TimelineState>().create(t);
+        let h = crate::timeline::create(m, t);
         handles.push(timeline_term(m, h));
     }
     let l = m.heap.list(&handles);

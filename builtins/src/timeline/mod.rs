@@ -11,19 +11,24 @@
 //! tree's relations), `export.rs` the JSON and SVG pictures.
 //!
 //! Timelines are named by `'$timeline'(N)` handles into the engine's
-//! [`TimelineState`] table; [`TimelineState::create`] is the one place an
-//! entry is made and [`TimelineState::drop_timeline`] the one place it is
-//! freed. A running timeline is shared (`Arc<Mutex<_>>`) because the
+//! [`TimelineState`] table, a [`HandleTable`] with the worlds' reclamation
+//! rule (`crate::handles`): [`create`] is the one place an entry is made,
+//! owned by the trail (backtracking over the `project/2,3`, `project_all/3`
+//! or `'$timeline_new'/2` that made it reclaims it, and its snapshots with
+//! it, unless a copy of its handle escaped), and
+//! [`TimelineState::drop_timeline`] frees one explicitly. A running timeline is shared (`Arc<Mutex<_>>`) because the
 //! branches of `par/1` run in engines of their own and write to it in turn.
 
 pub mod export;
 pub mod predicates;
 pub mod store;
 
+use crate::handles::{self, HandleTable, Handles};
 use crate::projection::par::Branch;
 use crate::world::snapshots::WorldState;
 use envision_interpreter::library::system::Rng;
 use envision_interpreter::machine::copy;
+use envision_interpreter::machine::handles::Escape;
 use envision_interpreter::{Cell, FlatTerm, Machine, PResult, PrologError};
 use std::sync::{Arc, Mutex, MutexGuard};
 use store::Timeline;
@@ -56,8 +61,8 @@ pub struct Recording {
 /// The engine's timelines (kept in `m.ext`).
 #[derive(Default)]
 pub struct TimelineState {
-    /// Timelines by handle number; `None` once dropped.
-    pub table: Vec<Option<Shared>>,
+    /// Timelines by handle number.
+    pub table: HandleTable<Shared>,
     /// Projections in progress, innermost last.
     pub running: Vec<Recording>,
     /// Designator solutions that `best_projection/3` asked to be tried
@@ -65,26 +70,41 @@ pub struct TimelineState {
     pub preferred: Vec<(FlatTerm, FlatTerm)>,
 }
 
-impl TimelineState {
-    /// Put a timeline in the table: its handle number. The one place a
-    /// timeline handle is made.
-    pub fn create(&mut self, tl: Timeline) -> usize {
-        self.table.push(Some(Arc::new(Mutex::new(tl))));
-        self.table.len() - 1
-    }
+/// Put a timeline in the engine's table: its handle number, owned by the
+/// trail. The one place a timeline handle is made.
+pub fn create(m: &mut Machine, tl: Timeline) -> usize {
+    handles::create::<TimelineHandles>(m, Arc::new(Mutex::new(tl)))
+}
 
-    /// Free a timeline (its snapshots with it). The one place a handle is
-    /// given up; the number is not reused, so a stale handle is an
-    /// existence error, never another timeline.
+/// Where the timelines' table is, for the reclamation rule. A running
+/// projection holds its timeline itself (`Recording`), so reclaiming the
+/// table's entry never stops one.
+pub struct TimelineHandles;
+
+impl Handles for TimelineHandles {
+    type Value = Shared;
+    fn table(m: &mut Machine) -> &mut HandleTable<Shared> {
+        &mut m.ext::<TimelineState>().table
+    }
+}
+
+/// The interpreter's hook for `'$timeline'(N)` copies that escape
+/// backtracking.
+pub fn timeline_escape(m: &mut Machine, id: i64, how: Escape) {
+    handles::escape::<TimelineHandles>(m, id, how)
+}
+
+impl TimelineState {
+    /// Free a timeline (its snapshots with it) now, whoever holds its
+    /// handle; the number is not reused, so a stale handle is an existence
+    /// error, never another timeline.
     pub fn drop_timeline(&mut self, n: usize) {
-        if let Some(slot) = self.table.get_mut(n) {
-            *slot = None;
-        }
+        self.table.free(n);
     }
 
     /// The timeline named `n`.
     pub fn get(&self, n: usize) -> Option<Shared> {
-        self.table.get(n).and_then(|s| s.clone())
+        self.table.get(n).cloned()
     }
 }
 

@@ -76,20 +76,22 @@ fn implicit(m: &mut Machine) -> PResult<(usize, Shared)> {
 }
 
 /// Put a snapshot in the engine's world table so that `with_world/2` can
-/// make it current: the one place the timeline makes world handles.
+/// make it current: the one place the timeline makes world handles. The
+/// handle is owned by the trail like a `world_copy/2` result (reclaimed on
+/// backtracking); the snapshot itself stays in the timeline.
 fn register_world(m: &mut Machine, w: World) -> usize {
-    let st = m.ext::<WorldState>();
-    st.worlds.push(w);
-    st.worlds.len() - 1
+    crate::world::snapshots::adopt(m, w)
 }
 
-/// The world handle of event `i` of `tl`, made on first use.
+/// The world handle of event `i` of `tl`, made on first use and again
+/// once backtracking has reclaimed the last one (handle numbers are never
+/// reused, so a live cached number is this snapshot's).
 fn event_world(m: &mut Machine, tl: &Shared, i: usize) -> usize {
     let w = {
         let g = lock(tl);
         match g.events[i].handle {
-            Some(h) => return h,
-            None => g.events[i].world.clone(),
+            Some(h) if m.ext::<WorldState>().worlds.contains(h) => return h,
+            _ => g.events[i].world.clone(),
         }
     };
     let h = register_world(m, w);
@@ -171,7 +173,7 @@ fn set_preferred_solutions(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
 fn timeline_new(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     let w = terms::world(m, args[0])?;
     let world = m.ext::<WorldState>().worlds[w].clone();
-    let n = ts(m).create(Timeline::starting_in(world));
+    let n = super::create(m, Timeline::starting_in(world));
     let t = timeline_term(m, n);
     Ok(m.unify(args[1], t))
 }

@@ -28,6 +28,7 @@ use crate::machine::database::{
     Predicate,
 };
 use crate::machine::error::{Culprit, PResult, PrologError};
+use crate::machine::handles::Escape;
 use crate::machine::Machine;
 use crate::reader::{OpTable, OpType};
 use crate::term::write::{write_term, WriteOptions};
@@ -37,7 +38,8 @@ use std::sync::atomic::Ordering;
 use std::sync::Arc;
 
 /// The resumption state of a nondeterministic native.
-type State = Option<Box<dyn Any + Send>>;
+/// The saved state of a nondeterministic native.
+pub type State = Option<Box<dyn Any + Send>>;
 
 // ------------------------------------------------------------------ helpers
 
@@ -368,6 +370,7 @@ fn assert_clause(m: &mut Machine, t: Cell, front: bool) -> PResult<bool> {
         m.heap.compound(atoms::NECK, &[head, body])
     };
     let (_, _, clause) = compile_clause(&m.heap, &m.db, term)?;
+    m.handles_escape(&clause.term, Escape::Kept);
     pred.add_clause(clause, front);
     Ok(true)
 }
@@ -662,7 +665,7 @@ fn general_head(name: Atom, arity: u32) -> FlatTerm {
 }
 
 /// `f(A, B)` of two flat terms.
-fn flat_pair(f: Atom, a: &FlatTerm, b: &FlatTerm) -> FlatTerm {
+pub fn flat_pair(f: Atom, a: &FlatTerm, b: &FlatTerm) -> FlatTerm {
     let mut out = FlatTerm {
         cells: vec![
             Cell::Cmp(1),
