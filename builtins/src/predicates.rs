@@ -709,12 +709,12 @@ fn simulate1(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     simulate_in(m, w, args[0])
 }
 
-fn simulate_in(m: &mut Machine, w: usize, seconds: Cell) -> PResult<bool> {
-    let secs = terms::non_negative(m, seconds)?;
+fn simulate_in(m: &mut Machine, w: usize, secs_arg: Cell) -> PResult<bool> {
+    let secs = terms::non_negative(m, secs_arg)?;
     if secs > physics::MAX_SIMULATE_SECONDS {
         return Err(PrologError::domain_err(
             "simulated_seconds",
-            m.deref(seconds),
+            m.deref(secs_arg),
         ));
     }
     let stop = m.interrupt.clone();
