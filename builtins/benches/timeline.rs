@@ -4,9 +4,12 @@
 //! the world switch and the meta-call), and `project_all/4` of 16
 //! projections on one thread and on two (the speed-up).
 
+#[path = "../tests/common/mod.rs"]
+mod support;
 use criterion::{criterion_group, criterion_main, Criterion};
-use envision_builtins::embed::{assert_holds, engine};
+use envision_builtins::embed::engine;
 use envision_interpreter::Machine;
+use support::assert_holds;
 
 /// A table, a cup, and a 1,000-event timeline `'$timeline'(0)` of the cup
 /// sliding along the table, one event every 0.1 s.

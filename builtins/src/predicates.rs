@@ -832,9 +832,10 @@ fn above(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     })
 }
 
-/// A physics run stopped by Ctrl-C: the flag is taken down and the query
-/// aborts, as the machine's own poll does (`% Execution Aborted`).
-fn aborted(m: &mut Machine, e: physics::Interrupted) -> PrologError {
+/// Long native work (a physics run, a picture) stopped by Ctrl-C: the flag
+/// is taken down and the query aborts, as the machine's own poll does
+/// (`% Execution Aborted`).
+pub(crate) fn aborted(m: &mut Machine, e: physics::Interrupted) -> PrologError {
     m.interrupt
         .store(false, std::sync::atomic::Ordering::Relaxed);
     e.into()

@@ -6,7 +6,10 @@
 //! best_projection/3, gets the best timeline's solution first. A put-down
 //! location for the cup in front of the plate gives one of the two flaws.
 
-use envision_builtins::embed::{assert_holds, engine, query};
+mod common;
+
+use common::assert_holds;
+use envision_builtins::embed::{engine, query};
 use envision_interpreter::Machine;
 use std::path::PathBuf;
 

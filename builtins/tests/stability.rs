@@ -10,7 +10,10 @@
 //! both must give the expected answer. Scenes are written the way KBs
 //! write them: round coordinates, objects set exactly on the face.
 
-use envision_builtins::embed::{assert_holds, engine, holds};
+mod common;
+
+use common::assert_holds;
+use envision_builtins::embed::{engine, holds};
 use envision_builtins::physics;
 use envision_builtins::pose::Pose;
 use envision_builtins::world::snapshots::WorldState;
@@ -500,8 +503,7 @@ fn stable_objects_the_two_ways_agree() {
 /// meshes to the simulation. Skipped without `../shared/data`.
 #[test]
 fn meshes_set_on_a_face_are_stable() {
-    let Some(d) = envision_builtins::embed::shared_data() else {
-        eprintln!("skipped: ../shared/data absent");
+    let Some(d) = common::shared_data(file!()) else {
         return;
     };
     let mut m = engine().expect("engine");
@@ -654,8 +656,7 @@ fn absurd_times_are_domain_errors() {
 /// are proved. Skipped without `../shared/data`.
 #[test]
 fn primitives_on_the_kitchen_island_are_stable() {
-    let Some(d) = envision_builtins::embed::shared_data() else {
-        eprintln!("skipped: ../shared/data absent");
+    let Some(d) = common::shared_data(file!()) else {
         return;
     };
     std::env::set_var("ENVISION_PACKAGE_PATH", d.join("packages"));

@@ -3,7 +3,10 @@
 //! threads do not see each other's worlds; the SVG picture parses with a
 //! real SVG renderer (resvg) and its task bars land where their times say.
 
-use envision_builtins::embed::{assert_holds, engine, query};
+mod common;
+
+use common::assert_holds;
+use envision_builtins::embed::{engine, query};
 use envision_interpreter::Machine;
 use std::path::PathBuf;
 

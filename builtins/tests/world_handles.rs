@@ -3,7 +3,10 @@
 //! backtracking makes unreachable while handles that escaped (findall
 //! answers, thrown balls, asserted clauses, global variables) stay valid.
 
-use envision_builtins::embed::{assert_holds, engine, holds, query};
+mod common;
+
+use common::assert_holds;
+use envision_builtins::embed::{engine, holds, query};
 use envision_builtins::world::snapshots::WorldState;
 use envision_interpreter::{Atom, Machine};
 use std::path::PathBuf;

@@ -46,17 +46,17 @@ table_place(pose([1.2, -0.5, 0.8005], [0.0, 0.0, 0.0, 1.0])).
 
 %   A probe: an object whose type's grasps count how often they are asked for, so
 %   that the number of candidates resolve/2 tests (each reachable_for test asks
-%   poses_for_reaching/3, which asks for the grasps once) can be seen. It has no
-%   grasp, so every candidate is rejected.
+%   poses_for_reaching/3, which asks for the grasps once) can be seen. Its one
+%   grasp is 5 m above it, so every candidate is rejected (a type with no grasp
+%   at all would get grasps derived from its shape).
 :- multifile(grasp/4).
 :- dynamic(probed/1).
-grasp(probe, _, _, _) :-
+grasp(probe, out_of_reach, pose([0.0, 0.0, 5.0], [0.0, 0.0, 0.0, 1.0]), 0.1) :-
     (   retract(probed(N0))
     ->  N is N0 + 1
     ;   N = 1
     ),
-    assertz(probed(N)),
-    fail.
+    assertz(probed(N)).
 :- spawn(probe1, probe, cylinder(0.03, 0.05), pose([2.0, 1.5, 0.025], [0, 0, 0, 1])).
 
 %   tested(+MaxSamples, -N): how many candidates a designator that rejects every

@@ -5,5 +5,6 @@
 :- dynamic alias/2.
 :- spawn(cup, cup, cylinder(0.04, 0.1), pose([0, 0, 0.05], [0, 0, 0, 1])).
 :- forall(between(1, 40, I), (atom_concat(a, I, A), assertz(alias(A, cup)))).
-% A rule is not a fact: the world library does not run it.
+% A rule is called (the predicate then has rules: the world library calls it, in an
+% engine of its own, instead of reading its facts).
 alias(by_rule, X) :- X = cup.

@@ -16,14 +16,13 @@ use super::raycast::{CpuRenderer, Prepared};
 use super::scene::Scene;
 use super::visibility::{self, SeeingCache};
 use super::{IdRenderer, PixelRect};
+use crate::physics::Interrupted;
 use crate::pose::Pose;
-use crate::predicates::{body_target, ctx, with_world_ref, ws};
+use crate::predicates::{aborted, body_target, ctx, with_world_ref, ws};
 use crate::terms::{self, text};
 use crate::world::{BodyId, Target, World};
 use envision_interpreter::machine::database::NativeFn::Det;
-use envision_interpreter::{
-    atoms, Atom, Builtin, Cell, FlatTerm, Machine, PResult, PrologError, Store,
-};
+use envision_interpreter::{atoms, Atom, Builtin, Cell, Machine, PResult, PrologError, Store};
 use std::sync::atomic::Ordering;
 
 /// The optical frames a robot's camera is looked for in, in this order
@@ -215,8 +214,8 @@ fn relation(m: &mut Machine, args: &[Cell], ask: Ask, name: &str, a: Cell) -> PR
                 })
                 .collect()
         })?;
-        if stop.swap(false, Ordering::Relaxed) {
-            return Err(aborted());
+        if stop.load(Ordering::Relaxed) {
+            return Err(aborted(m, Interrupted));
         }
         let mut cells = Vec::new();
         for (t, f, occ) in rows {
@@ -302,12 +301,6 @@ pub fn write_png(path: &str, width: u32, height: u32, px: &[[u8; 3]]) -> Result<
 /// Rows of a picture rendered between two looks at the interrupt flag.
 const BAND_ROWS: u32 = 32;
 
-/// `'$aborted'`, as the engine throws it when Ctrl-C sets the interrupt
-/// flag.
-fn aborted() -> PrologError {
-    PrologError::Thrown(FlatTerm::atomic(Cell::Atom(Atom::new("$aborted"))))
-}
-
 /// `render_png/2,3` and `render_ids_png/2,3`: the picture is rendered in
 /// bands of [`BAND_ROWS`] rows, looking at the engine's interrupt flag
 /// between bands, so that Ctrl-C stops a big picture (the engine polls the
@@ -367,9 +360,7 @@ fn render_file(
         Ok(Some((cam, px)))
     })?;
     let Some((cam, px)) = px else {
-        // Consumed here, as the engine's own poll would have.
-        m.interrupt.store(false, Ordering::Relaxed);
-        return Err(aborted());
+        return Err(aborted(m, Interrupted));
     };
     match write_png(&path, cam.width, cam.height, &px) {
         Ok(()) => Ok(true),

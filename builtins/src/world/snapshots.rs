@@ -92,12 +92,6 @@ impl WorldState {
     pub fn current_world(&self) -> &World {
         &self.worlds[self.current]
     }
-
-    /// The current world, to change it.
-    pub fn current_world_mut(&mut self) -> &mut World {
-        let c = self.current;
-        &mut self.worlds[c]
-    }
 }
 
 /// Where the worlds' table is, for the reclamation rule of
