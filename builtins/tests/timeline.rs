@@ -178,3 +178,56 @@ fn the_svg_parses_and_task_bars_land_at_their_times() {
         .count();
     assert!(red > 20, "red flaw marks drawn: {red} pixels");
 }
+
+#[test]
+fn the_papers_scenario_projects_the_same_from_one_and_from_two_threads() {
+    // kb/scenario.pl: the PR2 carries the cup to the table and the plate
+    // to the counter (process modules, designators, plans, par-free).
+    let mut m = engine().expect("engine");
+    let kb = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../kb/scenario.pl");
+    assert_holds(&mut m, &format!("consult('{}')", kb.display()));
+    let base = tmp("scenario");
+    let mut runs = Vec::new();
+    for threads in [1, 2] {
+        let goal = format!(
+            "project_all(scenario_plan, 4, [threads({threads}), seed(3)], TLs), \
+             forall(nth0(I, TLs, TL), (atomic_list_concat(['{}', {threads}, '-', I], F), \
+                                       timeline_json(TL, F)))",
+            base.display()
+        );
+        assert_holds(&mut m, &goal);
+        runs.push(
+            (0..4)
+                .map(|i| std::fs::read(format!("{}{threads}-{i}", base.display())).expect("json"))
+                .collect::<Vec<_>>(),
+        );
+    }
+    assert_eq!(runs[0], runs[1]);
+    let text = String::from_utf8(runs[0][0].clone()).expect("utf-8");
+    assert!(text.contains("object_attached(cup"), "{text}");
+    assert!(text.contains("action_finished(navigation"), "{text}");
+}
+
+/// Not a check: draws the SVG named by `TIMELINE_SVG` to a PNG beside it,
+/// to look at the layout (resvg is built here without text).
+#[test]
+#[ignore]
+fn draw_an_svg_to_png() {
+    let Ok(f) = std::env::var("TIMELINE_SVG") else {
+        return;
+    };
+    let text = std::fs::read_to_string(&f).expect("svg");
+    let tree =
+        resvg::usvg::Tree::from_str(&text, &resvg::usvg::Options::default()).expect("parses");
+    let mut pixmap = resvg::tiny_skia::Pixmap::new(
+        tree.size().width().ceil() as u32,
+        tree.size().height().ceil() as u32,
+    )
+    .expect("pixmap");
+    resvg::render(
+        &tree,
+        resvg::tiny_skia::Transform::default(),
+        &mut pixmap.as_mut(),
+    );
+    pixmap.save_png(format!("{f}.png")).expect("png written");
+}

@@ -42,3 +42,18 @@ png_size(F, W, H) :-
     close(S),
     foldl([B, A0, A]>>(A is A0 * 256 + B), WB, 0, W),
     foldl([B, A0, A]>>(A is A0 * 256 + B), HB, 0, H).
+
+% A line of a text file that contains Sub.
+line_with(F, Sub, L) :-
+    open(F, read, S),
+    lines(S, Ls),
+    close(S),
+    member(L, Ls),
+    sub_atom(L, _, _, _, Sub),
+    !.
+lines(S, Ls) :-
+    read_line(S, Cs),
+    (   Cs == [], peek_char(S, end_of_file)
+    ->  Ls = []
+    ;   atom_chars(L, Cs), Ls = [L|T], lines(S, T)
+    ).

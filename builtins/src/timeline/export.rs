@@ -1,10 +1,13 @@
 //! Timelines as files: JSON for programs (`timeline_json/2`) and an SVG
-//! picture for people (`timeline_svg/2,3`): events as ticks on a time
-//! axis, labelled; tasks as bars from their start to their end, one row per
-//! depth of the task tree, coloured and labelled by status; flaws (terms
-//! `flaw(Name, Severity, Bindings)` that the flaw rules of `kb/` found)
-//! marked in red at the times their bindings name, and listed. Everything
-//! is labelled in place, so the picture is read without a legend.
+//! picture for people (`timeline_svg/2,3`): a time axis in seconds; tasks
+//! as bars from their start to their end, a child below its parent and
+//! overlapping siblings (par branches) in rows of their own, coloured and
+//! labelled with goal and status; flaws (terms `flaw(Name, Severity,
+//! Bindings)` that the flaw rules of `kb/` found) as red marks at the
+//! times their bindings name, each with a line of text; and one row per
+//! event time saying what happened then, its marker at that time.
+//! Everything is labelled in place, so the picture is read without a
+//! legend.
 //!
 //! Both writers are deterministic: the same timeline gives the same bytes
 //! (numbers are written with Rust's shortest round-trip form), which is
@@ -129,7 +132,7 @@ pub fn layout(tl: &Timeline) -> Layout {
     Layout {
         left: 60.0,
         scale: 900.0 / end,
-        task_top: 150.0,
+        task_top: 80.0,
         row: 26.0,
     }
 }
@@ -159,31 +162,59 @@ fn status_colour(s: Status) -> &'static str {
     }
 }
 
-/// The depth of each task in the tree (iteratively: parents come first).
-pub fn depths(tl: &Timeline) -> Vec<usize> {
-    let mut d = vec![0usize; tl.tasks.len()];
+/// The row of each task's bar: a task goes below its parent, in the first
+/// row free from its start on, so overlapping siblings (the branches of a
+/// `par/1`) get rows of their own and the picture reads as the tree.
+pub fn lanes(tl: &Timeline) -> Vec<usize> {
+    let mut lane = vec![0usize; tl.tasks.len()];
+    // The end time of the last bar in each row.
+    let mut busy: Vec<f64> = Vec::new();
     for (i, t) in tl.tasks.iter().enumerate() {
-        if let Some(p) = t.parent {
-            if p < i {
-                d[i] = d[p] + 1;
-            }
+        let from = match t.parent {
+            Some(p) if p < i => lane[p] + 1,
+            _ => 0,
+        };
+        let end = t.end.unwrap_or(t.start);
+        let mut r = from;
+        while r < busy.len() && busy[r] > t.start + 1e-9 {
+            r += 1;
         }
+        if r == busy.len() {
+            busy.push(f64::NEG_INFINITY);
+        }
+        busy[r] = busy[r].max(end);
+        lane[i] = r;
     }
-    d
+    lane
 }
 
-/// The timeline as an SVG picture. Each task's bar is a `<rect>` with
-/// `id="task-N"` spanning `left + start * scale` to `left + end * scale`,
-/// so a test can check where it lands.
+/// The timeline as an SVG picture: a title, the time axis, the task bars
+/// (one row per lane, see [`lanes`]), the flaws' marks and then one row per
+/// event time listing what happened then, each row's marker at its time.
+/// Each task's bar is a `<rect>` with `id="task-N"` spanning `left + start
+/// * scale` to `left + end * scale`, so a test can check where it lands.
 pub fn svg(tl: &Timeline, ops: &OpTable, flaws: &[Flaw]) -> String {
     let l = layout(tl);
     let end = tl.end.max(tl.end_time());
-    let depth = depths(tl);
-    let rows = depth.iter().max().map_or(0, |d| d + 1);
-    let flaw_top = l.task_top + rows as f64 * l.row + 30.0;
-    let height = flaw_top + 20.0 + flaws.len() as f64 * 18.0 + 20.0;
-    let width = l.left + 900.0 + 60.0;
+    let lane = lanes(tl);
+    let rows = lane.iter().max().map_or(0, |d| d + 1);
     let x = |t: f64| l.left + t * l.scale;
+    // Events grouped by time, in time order.
+    let mut groups: Vec<(f64, Vec<String>)> = Vec::new();
+    for e in &tl.events {
+        let text = term_text(&e.term, ops);
+        match groups.last_mut() {
+            Some((t, v)) if (*t - e.time).abs() < 1e-9 => v.push(text),
+            _ => groups.push((e.time, vec![text])),
+        }
+    }
+    let axis_y = 50.0;
+    let task_top = l.task_top;
+    let flaw_top = task_top + rows as f64 * l.row + 24.0;
+    let events_top = flaw_top + 10.0 + flaws.len() as f64 * 16.0 + 24.0;
+    let ev_row = 15.0;
+    let height = events_top + groups.len() as f64 * ev_row + 20.0;
+    let width = l.left + 900.0 + 60.0;
     let mut o = format!(
         "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{width:.0}\" height=\"{height:.0}\" \
          viewBox=\"0 0 {width:.0} {height:.0}\" font-family=\"sans-serif\" font-size=\"11\">\n"
@@ -192,77 +223,81 @@ pub fn svg(tl: &Timeline, ops: &OpTable, flaws: &[Flaw]) -> String {
         "<rect x=\"0\" y=\"0\" width=\"{width:.0}\" height=\"{height:.0}\" fill=\"white\"/>\n"
     ));
     o.push_str(&format!(
-        "<text x=\"{:.1}\" y=\"18\" font-size=\"14\" font-weight=\"bold\">Timeline: {} events, {} tasks, {:.2} s</text>\n",
+        "<text x=\"{:.1}\" y=\"18\" font-size=\"14\" font-weight=\"bold\">Timeline: {} events, {} tasks, {} s \
+         (bars: tasks, green succeeded, red failed, grey evaporated)</text>\n",
         l.left,
         tl.events.len(),
         tl.tasks.len(),
-        end
+        trim(end)
     ));
-    // The time axis with ticks every round number of seconds.
-    let axis_y = 120.0;
+    // The time axis with ticks every round number of seconds; faint
+    // guides down through the picture.
     o.push_str(&format!(
         "<line id=\"axis\" x1=\"{:.2}\" y1=\"{axis_y}\" x2=\"{:.2}\" y2=\"{axis_y}\" stroke=\"black\"/>\n",
         x(0.0),
         x(end.max(1e-9))
     ));
     let step = nice_step(end);
-    let mut t = 0.0;
     let mut k = 0;
-    while t <= end + 1e-9 && k < 1000 {
+    loop {
+        let t = k as f64 * step;
+        if t > end + 1e-9 || k > 1000 {
+            break;
+        }
         o.push_str(&format!(
-            "<line x1=\"{0:.2}\" y1=\"{1}\" x2=\"{0:.2}\" y2=\"{2}\" stroke=\"black\"/>\
-             <text x=\"{0:.2}\" y=\"{3}\" text-anchor=\"middle\">{4} s</text>\n",
+            "<line x1=\"{0:.2}\" y1=\"{1}\" x2=\"{0:.2}\" y2=\"{2:.1}\" stroke=\"#e4e4e4\"/>\
+             <line x1=\"{0:.2}\" y1=\"{1}\" x2=\"{0:.2}\" y2=\"{3}\" stroke=\"black\"/>\
+             <text x=\"{0:.2}\" y=\"{4}\" text-anchor=\"middle\">{5} s</text>\n",
             x(t),
             axis_y,
-            axis_y + 5.0,
-            axis_y + 17.0,
+            height - 10.0,
+            axis_y - 5.0,
+            axis_y - 9.0,
             trim(t)
         ));
         k += 1;
-        t = k as f64 * step;
     }
-    // Events: a tick and a slanted label above the axis.
-    for (i, e) in tl.events.iter().enumerate() {
-        let ex = x(e.time);
-        let label = esc(&short(&term_text(&e.term, ops), 40));
-        o.push_str(&format!(
-            "<g id=\"event-{i}\"><title>{} at {} s</title>\
-             <line x1=\"{ex:.2}\" y1=\"{:.1}\" x2=\"{ex:.2}\" y2=\"{axis_y}\" stroke=\"#3b6fb6\"/>\
-             <circle cx=\"{ex:.2}\" cy=\"{axis_y}\" r=\"2.5\" fill=\"#3b6fb6\"/>\
-             <text x=\"{ex:.2}\" y=\"{:.1}\" transform=\"rotate(-35 {ex:.2} {:.1})\" fill=\"#3b6fb6\">{label}</text></g>\n",
-            esc(&term_text(&e.term, ops)),
-            trim(e.time),
-            axis_y - 12.0,
-            axis_y - 15.0,
-            axis_y - 15.0,
-        ));
-    }
-    // Tasks: bars, one row per depth of the tree.
+    // Tasks: bars, labelled inside with their goal and status.
     for (i, t) in tl.tasks.iter().enumerate() {
-        let y = l.task_top + depth[i] as f64 * l.row;
+        let y = task_top + lane[i] as f64 * l.row;
         let x0 = x(t.start);
-        let w = (x(t.end.unwrap_or(t.start)) - x0).max(0.0);
+        let te = t.end.unwrap_or(t.start);
+        let w = (x(te) - x0).max(0.0);
         let goal = term_text(&t.goal, ops);
-        let label = esc(&short(
-            &format!("{} ({})", goal, t.status.name()),
-            (w / 6.0) as usize + 1,
-        ));
+        // A bar too narrow for its label has it beside the bar.
+        let full = format!("{} ({})", goal, t.status.name());
+        let (label, lx, anchor) = if w >= 60.0 {
+            (esc(&short(&full, (w / 6.0) as usize)), x0 + 2.0, "start")
+        } else if x0 > l.left + 600.0 {
+            (esc(&short(&full, 50)), x0 - 6.0, "end")
+        } else {
+            (esc(&short(&full, 50)), x0 + w + 6.0, "start")
+        };
+        let zero = if w < 1.0 {
+            format!(
+                "<path d=\"M {x0:.2} {:.1} l 4 5 l -4 5 l -4 -5 z\" fill=\"{}\"/>",
+                y + 5.0,
+                status_colour(t.status)
+            )
+        } else {
+            String::new()
+        };
         o.push_str(&format!(
             "<g><title>{} {}: {} s to {} s</title>\
              <rect id=\"task-{i}\" x=\"{x0:.3}\" y=\"{y:.1}\" width=\"{w:.3}\" height=\"{:.1}\" \
-             fill=\"{}\" fill-opacity=\"0.8\" stroke=\"black\" stroke-width=\"0.5\"/>\
-             <text x=\"{:.2}\" y=\"{:.1}\" fill=\"black\">{label}</text></g>\n",
+             fill=\"{}\" fill-opacity=\"0.8\" stroke=\"black\" stroke-width=\"0.5\"/>{zero}\
+             <text x=\"{lx:.2}\" y=\"{:.1}\" text-anchor=\"{anchor}\" fill=\"black\">{label}</text></g>\n",
             esc(&goal),
             t.status.name(),
             trim(t.start),
-            trim(t.end.unwrap_or(t.start)),
+            trim(te),
             l.row - 6.0,
             status_colour(t.status),
-            x0 + 2.0,
             y + l.row - 11.0,
         ));
     }
-    // Flaws: red marks on the axis and a list.
+    // Flaws: red marks at their times, down through the tasks, and a line
+    // of text each.
     for (i, f) in flaws.iter().enumerate() {
         let times: Vec<f64> = if f.times.is_empty() {
             vec![end]
@@ -278,13 +313,46 @@ pub fn svg(tl: &Timeline, ops: &OpTable, flaws: &[Flaw]) -> String {
                 axis_y
             ));
         }
+        let at: Vec<String> = times.iter().map(|&t| format!("{} s", trim(t))).collect();
         o.push_str(&format!(
-            "<text id=\"flaw-{i}\" x=\"{:.1}\" y=\"{:.1}\" fill=\"#e02020\">flaw {} (severity {}): {}</text>\n",
+            "<text id=\"flaw-{i}\" x=\"{:.1}\" y=\"{:.1}\" fill=\"#e02020\">flaw {} (severity {}) at {}: {}</text>\n",
             l.left,
-            flaw_top + 20.0 + i as f64 * 18.0,
+            flaw_top + 14.0 + i as f64 * 16.0,
             esc(&f.name),
             esc(&f.severity),
-            esc(&short(&f.bindings, 120)),
+            at.join(", "),
+            esc(&short(&f.bindings, 110)),
+        ));
+    }
+    // Events: one row per event time, the marker at the time and what
+    // happened then beside it (to the left near the right edge).
+    o.push_str(&format!(
+        "<text x=\"{:.1}\" y=\"{:.1}\" font-weight=\"bold\">Events</text>\n",
+        l.left,
+        events_top - 8.0
+    ));
+    for (r, (t, texts)) in groups.iter().enumerate() {
+        let ex = x(*t);
+        let y = events_top + r as f64 * ev_row;
+        let label = esc(&short(
+            &format!("{} s: {}", trim(*t), texts.join(", ")),
+            110,
+        ));
+        let (tx, anchor) = if ex > l.left + 500.0 {
+            (ex - 6.0, "end")
+        } else {
+            (ex + 6.0, "start")
+        };
+        o.push_str(&format!(
+            "<g id=\"events-{r}\"><title>{}</title>\
+             <line x1=\"{ex:.2}\" y1=\"{axis_y}\" x2=\"{ex:.2}\" y2=\"{:.1}\" stroke=\"#3b6fb6\" stroke-opacity=\"0.25\"/>\
+             <circle cx=\"{ex:.2}\" cy=\"{:.1}\" r=\"3\" fill=\"#3b6fb6\"/>\
+             <circle cx=\"{ex:.2}\" cy=\"{axis_y}\" r=\"2\" fill=\"#3b6fb6\"/>\
+             <text x=\"{tx:.2}\" y=\"{:.1}\" text-anchor=\"{anchor}\" fill=\"#1d3d6e\">{label}</text></g>\n",
+            esc(&texts.join(", ")),
+            y - 4.0,
+            y - 4.0,
+            y,
         ));
     }
     o.push_str("</svg>\n");
@@ -313,33 +381,42 @@ fn trim(t: f64) -> String {
     s
 }
 
-/// Where a flaw's bindings point on the timeline: every float in the term
-/// that lies in [0, end] (the contract's times are floats) and the end of
-/// every task `'$task'(N)` it names.
+/// Where a flaw's bindings point on the timeline: the number in every
+/// `time(T)` or `at(T)` (or `time-T`, `at-T`) it holds, and the end of every
+/// task `'$task'(N)` it names. Other numbers (a distance, a severity) are
+/// not times.
 pub fn times_in(t: &FlatTerm, tl: &Timeline) -> Vec<f64> {
-    let end = tl.end.max(tl.end_time());
+    let number = |c: Cell| match t.deref(c) {
+        Cell::Flt(f) => Some(f),
+        Cell::Int(i) => Some(i as f64),
+        _ => None,
+    };
+    let is_time_key =
+        |c: Cell| matches!(t.deref(c), Cell::Atom(a) if a.name() == "time" || a.name() == "at");
     let mut out = Vec::new();
     let mut work = vec![t.root()];
     while let Some(c) = work.pop() {
-        match t.deref(c) {
-            Cell::Flt(f) if (0.0..=end).contains(&f) => out.push(f),
-            c @ (Cell::Cmp(_) | Cell::Lst(_)) => {
-                if let Some((f, n, a)) = t.functor_of(c) {
-                    if f.name() == "$task" && n == 1 {
-                        if let Cell::Int(k) = t.cell(a) {
-                            if let Some(task) = tl.tasks.get(k as usize) {
-                                out.push(task.end.unwrap_or(task.start));
-                            }
-                        }
-                        continue;
-                    }
-                    for k in 0..n {
-                        work.push(t.cell(a + k));
+        let c = t.deref(c);
+        let Some((f, n, a)) = t.functor_of(c) else {
+            continue;
+        };
+        match (f.name(), n) {
+            ("$task", 1) => {
+                if let Cell::Int(k) = t.cell(a) {
+                    if let Some(task) = tl.tasks.get(k as usize) {
+                        out.push(task.end.unwrap_or(task.start));
                     }
                 }
             }
-            _ => {}
+            ("time", 1) | ("at", 1) => out.extend(number(t.cell(a))),
+            ("-", 2) if is_time_key(t.cell(a)) => out.extend(number(t.cell(a + 1))),
+            _ => {
+                for k in 0..n {
+                    work.push(t.cell(a + k));
+                }
+            }
         }
     }
+    out.retain(|x| x.is_finite());
     out
 }
