@@ -1,15 +1,17 @@
 //! Criterion benchmarks of timelines (issue 10): `holds(Occasion, at(T),
 //! TL)` on a 1,000-event timeline against the same occasion asked of the
 //! current world (the difference is what holds costs: the binary search,
-//! the world switch and the meta-call), and `project_all/4` of 16
-//! projections on one thread and on two (the speed-up).
+//! the world switch and the meta-call), and `project_all/4` of 8
+//! projections of the paper's scenario on one thread and on two (the
+//! speed-up).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use envision_builtins::embed::{assert_holds, engine};
 use envision_interpreter::Machine;
 
-/// A table, a cup, and a 1,000-event timeline `'$timeline'(0)` of the cup
-/// sliding along the table, one event every 0.1 s.
+/// A table, a cup, and a 1,000-event timeline of the cup sliding along the
+/// table, one event every 0.1 s, kept in the global variable `tl` (so that
+/// the end of the query that made it does not reclaim it).
 fn thousand_events() -> Machine {
     let mut m = engine().expect("engine");
     assert_holds(
@@ -25,7 +27,7 @@ fn thousand_events() -> Machine {
         "project(( between(1, 1000, I), X is I / 2000, \
                    assert_pose(cup, pose([X, 0, 0.8], [0, 0, 0, 1])), \
                    '$emit_event'(moved(cup, I)), '$advance_clock'(0.1), fail ; true ), TL), \
-         TL == '$timeline'(0), timeline_events(TL, Es), length(Es, 1001)",
+         nb_setval(tl, TL), timeline_events(TL, Es), length(Es, 1001)",
     );
     m
 }
@@ -42,7 +44,7 @@ fn benches(c: &mut Criterion) {
         b.iter(|| {
             assert_holds(
                 &mut m,
-                "(between(1, 1000, K), T is K / 10 + 0.05, holds(true, at(T), '$timeline'(0)), fail ; true)",
+                "nb_getval(tl, TL), (between(1, 1000, K), T is K / 10 + 0.05, holds(true, at(T), TL), fail ; true)",
             )
         })
     });
@@ -61,33 +63,27 @@ fn benches(c: &mut Criterion) {
         b.iter(|| {
             assert_holds(
                 &mut m,
-                "(between(1, 1000, K), T is K / 10 + 0.05, holds(loc(cup, _), at(T), '$timeline'(0)), fail ; true)",
+                "nb_getval(tl, TL), (between(1, 1000, K), T is K / 10 + 0.05, holds(loc(cup, _), at(T), TL), fail ; true)",
             )
         })
     });
     g.finish();
 
-    // project_all: 16 projections, each a seeded plan that moves the cup
-    // and checks stability three times (rapier, 0.5 s of simulated time).
+    // project_all: 8 projections of the paper's scenario (kb/scenario.pl:
+    // the PR2 carries the cup to the table and the plate to the counter).
     let mut p = engine().expect("engine");
-    for goal in [
-        "spawn(table, table, box(1.0, 0.8, 0.05), pose([0, 0, 0.725], [0, 0, 0, 1]), [static(true)])",
-        "spawn(cup, cup, cylinder(0.04, 0.1), pose([0, 0, 0.8005], [0, 0, 0, 1]))",
-        "assertz((bench_plan :- between(1, 3, _), X is random_float / 5, \
-                  assert_pose(cup, pose([X, 0, 0.8005], [0, 0, 0, 1])), \
-                  with_task(check, stable(cup)), '$emit_event'(checked(X)), \
-                  '$advance_clock'(1.0), fail ; true))",
-    ] {
-        assert_holds(&mut p, goal);
-    }
-    let mut g = c.benchmark_group("project_all/4, 16 projections of 3 stability checks");
+    let kb = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../kb/scenario.pl");
+    assert_holds(&mut p, &format!("consult('{}')", kb.display()));
+    let mut g = c.benchmark_group("project_all/4, 8 projections of the scenario");
     g.sample_size(10);
     for threads in [1, 2] {
         g.bench_function(format!("threads({threads})"), |b| {
             b.iter(|| {
                 assert_holds(
                     &mut p,
-                    &format!("project_all(bench_plan, 16, [threads({threads}), seed(1)], L), length(L, 16)"),
+                    &format!(
+                        "project_all(scenario_plan, 8, [threads({threads}), seed(1)], L), length(L, 8)"
+                    ),
                 )
             })
         });
