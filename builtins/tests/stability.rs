@@ -335,6 +335,9 @@ fn a_cup_set_on_the_middle_of_a_table_is_stable() {
     assert!(holds(&mut m, "stable(cup)").unwrap());
     assert!(!holds(&mut m, "stable(ball)").unwrap());
     let w = current(&mut m);
+    assert!(physics::clearly_stable(&w, 1, 0.5));
+    assert!(physics::clearly_falls(&w, 2, 0.5));
+    assert!(!physics::stable_by_simulation(&w, 2, 0.5, None).unwrap());
     // Simulated, not only proved: the cup stays within a millimetre and
     // does not turn.
     let moved = physics::run(&w, 0.5, Some(&[1]), None).expect("not interrupted");
@@ -350,6 +353,7 @@ fn the_grid_by_simulation_and_by_proof() {
     let cases = grid(&faces);
     let mut wrong = Vec::new();
     let mut proved = 0;
+    let mut proved_falling = 0;
     let mut proved_wrong = Vec::new();
     for c in &cases {
         let i = place(&mut m, c.shape, &c.pose);
@@ -360,6 +364,12 @@ fn the_grid_by_simulation_and_by_proof() {
         if clear {
             proved += 1;
             if !c.stable || !simulated {
+                proved_wrong.push(&c.what);
+            }
+        }
+        if physics::clearly_falls(&w, i, 0.5) {
+            proved_falling += 1;
+            if c.stable || simulated || clear {
                 proved_wrong.push(&c.what);
             }
         }
@@ -393,10 +403,15 @@ fn the_grid_by_simulation_and_by_proof() {
     // cases away from edges): not a path that never runs.
     let positives = cases.iter().filter(|c| c.stable).count();
     eprintln!(
-        "{} cases, {positives} stable, {proved} of them proved",
+        "{} cases, {positives} stable, {proved} of them proved; {proved_falling} proved falling",
         cases.len()
     );
     assert!(proved * 2 > positives, "proved {proved} of {positives}");
+    // The cases in the air (one per shape and face) are proved to fall.
+    assert!(
+        proved_falling >= SHAPES.len() * faces.len(),
+        "{proved_falling}"
+    );
 }
 
 /// Cases the proof must leave to the simulation (something rests on it,
@@ -433,6 +448,7 @@ fn doubtful_cases_are_simulated() {
             .position(|o| o.name.name() == name)
             .unwrap();
         assert!(!physics::clearly_stable(&w, i, 0.5), "{name} proved");
+        assert!(!physics::clearly_falls(&w, i, 0.5), "{name} proved falling");
         assert!(
             physics::stable_by_simulation(&w, i, 0.5, None).unwrap(),
             "{name} simulated"
@@ -477,4 +493,220 @@ fn stable_objects_the_two_ways_agree() {
     assert_eq!(fast, (0..21).collect::<Vec<_>>());
     assert!(!holds(&mut m, "stable(ball)").unwrap());
     assert!(holds(&mut m, "stable(o7)").unwrap());
+}
+
+/// Household meshes of the shared data (their convex hulls simulate) set
+/// exactly on the table's face, turned, are stable; the proof leaves
+/// meshes to the simulation. Skipped without `../shared/data`.
+#[test]
+fn meshes_set_on_a_face_are_stable() {
+    let Some(d) = envision_builtins::embed::shared_data() else {
+        eprintln!("skipped: ../shared/data absent");
+        return;
+    };
+    let mut m = engine().expect("engine");
+    assert_holds(
+        &mut m,
+        "spawn(table, table, box(1.0, 0.8, 0.75), pose([0,0,0.375],[0,0,0,1]), [static(true)])",
+    );
+    for (k, f) in ["mug", "bowl", "plate", "mondamin"].iter().enumerate() {
+        let file = d.join(format!("objects/cram/{f}.stl"));
+        assert_holds(
+            &mut m,
+            &format!(
+                "spawn({f}, thing, mesh('{}'), pose([0,0,2],[0,0,0,1]))",
+                file.display()
+            ),
+        );
+        let w = current(&mut m);
+        let i = w.objects.len() - 1;
+        let b = w.body_box(envision_builtins::world::BodyId::Object(i));
+        let z = 2.0 - (b.min.z - 0.75);
+        for (x, turn) in [(0.0, 0.0), (0.1, 0.3), (0.0, std::f64::consts::FRAC_PI_2)] {
+            let p = Pose::new(DVec3::new(x, 0.0, z), yaw(turn));
+            assert_holds(&mut m, &format!("set_pose({f}, {})", pose_term(&p)));
+            let w = current(&mut m);
+            assert!(!physics::clearly_stable(&w, i, 0.5), "{f} proved");
+            assert!(physics::stable(&w, i, 0.5), "{f} at {x}, turned {turn}");
+        }
+        assert_holds(&mut m, &format!("set_pose({f}, {})", pose_term(&parked(k))));
+    }
+}
+
+/// A scene that takes a while to simulate: 20 cups in a row on a table,
+/// 5 mm apart, so that none is proved and each one's cluster is all 20.
+fn busy_scene() -> Machine {
+    let mut m = engine().expect("engine");
+    assert_holds(
+        &mut m,
+        "spawn(table, table, box(1.0, 0.8, 0.75), pose([0,0,0.375],[0,0,0,1]), [static(true)])",
+    );
+    for k in 0..20 {
+        let (x, y) = (
+            -0.45 + 0.065 * (k % 10) as f64,
+            -0.1 + 0.065 * (k / 10) as f64,
+        );
+        assert_holds(
+            &mut m,
+            &format!("spawn(o{k}, cup, cylinder(0.03, 0.1), pose([{x},{y},0.8],[0,0,0,1]))"),
+        );
+    }
+    m
+}
+
+/// Ctrl-C (the engine's interrupt flag, raised from another thread as the
+/// signal handler does) stops `simulate/2` mid-run with the machine's
+/// `'$aborted'` ball, the flag is taken down and the world is unchanged;
+/// `stable` passes the flag down to its runs.
+#[test]
+fn ctrl_c_stops_a_long_simulation() {
+    let mut m = busy_scene();
+    // A ball falling for ever keeps the run awake (rapier skips resting
+    // bodies).
+    assert_holds(
+        &mut m,
+        "spawn(ball, ball, sphere(0.05), pose([5,5,1],[0,0,0,1]))",
+    );
+    let flag = m.interrupt.clone();
+    let raiser = std::thread::spawn(move || {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+        flag.store(true, std::sync::atomic::Ordering::Relaxed);
+    });
+    let r = envision_builtins::embed::query(&mut m, "simulate(_, 3000)", &[]);
+    raiser.join().unwrap();
+    match r {
+        Err(envision_interpreter::PrologError::Thrown(ball)) => assert!(matches!(
+            ball.root(),
+            envision_interpreter::Cell::Atom(a) if a.name() == "$aborted"
+        )),
+        other => panic!("simulate: {other:?}"),
+    }
+    assert!(!m.interrupt.load(std::sync::atomic::Ordering::Relaxed));
+    m.reset();
+    assert!(holds(
+        &mut m,
+        "object_pose(ball, pose([X,_,Z],_)), X =:= 5, Z =:= 1"
+    )
+    .unwrap());
+    // The runs of stable poll the flag too.
+    let w = current(&mut m);
+    let up = std::sync::atomic::AtomicBool::new(true);
+    assert_eq!(
+        physics::stable_checked(&w, 3, 60.0, Some(&up)),
+        Err(physics::Interrupted)
+    );
+    assert_eq!(
+        physics::stable_objects_checked(&w, 60.0, Some(&up)),
+        Err(physics::Interrupted)
+    );
+    let down = std::sync::atomic::AtomicBool::new(false);
+    assert_eq!(physics::stable_checked(&w, 3, 0.5, Some(&down)), Ok(true));
+}
+
+/// Limits that make no sense are a `domain_error` naming the predicate.
+#[test]
+fn absurd_times_are_domain_errors() {
+    let mut m = busy_scene();
+    for (goal, want) in [
+        (
+            "simulate(_, 1.0e6)",
+            "error(domain_error(simulated_seconds,1.0e6),simulate/2)",
+        ),
+        (
+            "simulate(_, -1)",
+            "error(domain_error(not_less_than_zero,-1),simulate/2)",
+        ),
+        (
+            "X is nan, simulate(_, X)",
+            "error(domain_error(not_less_than_zero,_),simulate/2)",
+        ),
+        (
+            "X is inf, simulate(_, X)",
+            "error(domain_error(not_less_than_zero,_),simulate/2)",
+        ),
+        (
+            "set_physics_flag(stable_time, 1.0e6)",
+            "error(domain_error(stable_time,1.0e6),set_physics_flag/2)",
+        ),
+        (
+            "set_physics_flag(stable_time, 0)",
+            "error(domain_error(positive_number,0),set_physics_flag/2)",
+        ),
+        (
+            "X is nan, set_physics_flag(stable_time, X)",
+            "error(domain_error(positive_number,_),set_physics_flag/2)",
+        ),
+    ] {
+        let q = format!("catch(({goal}), E, true), subsumes_term({want}, E)");
+        assert!(holds(&mut m, &q).unwrap_or(false), "{goal}");
+    }
+    // The limits themselves are accepted.
+    assert!(holds(
+        &mut m,
+        "set_physics_flag(stable_time, 60), physics_flag(stable_time, T), T =:= 60"
+    )
+    .unwrap());
+}
+
+/// The grid's shapes set exactly on a link of a real URDF, the IAI kitchen
+/// island's surface (a box among the kitchen's meshes), turned, at a few
+/// spots; in the air beside them. Both ways agree, and the resting ones
+/// are proved. Skipped without `../shared/data`.
+#[test]
+fn primitives_on_the_kitchen_island_are_stable() {
+    let Some(d) = envision_builtins::embed::shared_data() else {
+        eprintln!("skipped: ../shared/data absent");
+        return;
+    };
+    std::env::set_var("ENVISION_PACKAGE_PATH", d.join("packages"));
+    let mut m = engine().expect("engine");
+    assert_holds(
+        &mut m,
+        &format!(
+            "load_urdf('{}', kitchen, pose([0,0,0],[0,0,0,1]))",
+            d.join("worlds/kitchen.urdf").display()
+        ),
+    );
+    let top = envision_builtins::embed::query(
+        &mut m,
+        "bounding_box(link(kitchen, kitchen_island_surface), box(_, [_, _, Z]))",
+        &["Z"],
+    )
+    .unwrap()
+    .unwrap()[0]
+        .unwrap();
+    for (k, s) in SHAPES.iter().enumerate() {
+        assert_holds(
+            &mut m,
+            &format!(
+                "spawn({}, thing, {}, {}, [mass(0.2)])",
+                s.name,
+                s.term,
+                pose_term(&parked(k))
+            ),
+        );
+    }
+    let mut wrong = Vec::new();
+    for (k, s) in SHAPES.iter().enumerate() {
+        for (y, turn) in [(1.2, 0.0), (1.5, 0.3), (1.8, std::f64::consts::FRAC_PI_4)] {
+            for (lift, want) in [(0.0, true), (0.05, false)] {
+                let p = Pose::new(DVec3::new(-1.0, y, top + s.half_height + lift), yaw(turn));
+                let i = place(&mut m, k, &p);
+                let w = current(&mut m);
+                let sim = physics::stable_by_simulation(&w, i, 0.5, None).unwrap();
+                let clear = physics::clearly_stable(&w, i, 0.5);
+                if clear != want || sim != want || physics::stable(&w, i, 0.5) != want {
+                    wrong.push(format!(
+                        "{} at y {y} turned {turn:.2} lifted {lift}: simulated {sim}, proved {clear}",
+                        s.name
+                    ));
+                }
+                assert_holds(
+                    &mut m,
+                    &format!("set_pose({}, {})", s.name, pose_term(&parked(k))),
+                );
+            }
+        }
+    }
+    assert!(wrong.is_empty(), "{wrong:#?}");
 }

@@ -456,6 +456,9 @@ pub struct Database {
     /// Handle functors registered by libraries (`'$world'/1`), told when a
     /// copy of one escapes backtracking (see `handles.rs`).
     pub handle_kinds: RwLock<Vec<super::handles::HandleKind>>,
+    /// The file each user predicate was loaded from (the last load that
+    /// defined it), for `source_file/2`.
+    pub pred_files: Mutex<rustc_hash::FxHashMap<(Atom, u32), String>>,
 }
 
 impl Default for Database {
@@ -476,6 +479,7 @@ impl Database {
             loaded_files: Mutex::new(Vec::new()),
             library_sources: Mutex::new(Vec::new()),
             handle_kinds: RwLock::new(Vec::new()),
+            pred_files: Mutex::new(Default::default()),
         }
     }
 
