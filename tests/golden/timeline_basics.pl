@@ -20,3 +20,12 @@ failing_plan :-
 
 raising_plan :-
     with_task(slide(cup), ( step(0.1), X is foo + 1, step(X) )).
+
+% Events that change nothing (a look) store the same world as the event
+% before them; during/2 asks such a run of worlds once.
+quiet_plan :-
+    step(0.1),
+    '$emit_event'(looked),
+    '$emit_event'(looked_again),
+    '$advance_clock'(1),
+    step(0.2).

@@ -423,8 +423,19 @@ fn holds_in(m: &mut Machine, goal: Cell, iv: Interval, tl: &Shared) -> PResult<b
         let w = terms::world_term(m, h);
         m.heap.compound(Atom::new("with_world"), &[w, goal])
     } else {
-        let mut ws = Vec::with_capacity(range.len());
-        for i in range {
+        // An event that changed nothing (`action_started`, most
+        // perceptions) stores the very world of the event before it
+        // (copy-on-write: the same shared parts); it would give the same
+        // answers again, so only the first of such a run is asked.
+        let keep: Vec<usize> = {
+            let g = lock(tl);
+            let first = range.start;
+            range
+                .filter(|&i| i == first || !same_world(&g.events[i - 1].world, &g.events[i].world))
+                .collect()
+        };
+        let mut ws = Vec::with_capacity(keep.len());
+        for i in keep {
             let h = event_world(m, tl, i);
             ws.push(terms::world_term(m, h));
         }
@@ -433,6 +444,11 @@ fn holds_in(m: &mut Machine, goal: Cell, iv: Interval, tl: &Shared) -> PResult<b
     };
     m.meta_call(g)?;
     Ok(true)
+}
+
+/// Are two snapshots the same world value (their shared parts the same)?
+fn same_world(a: &World, b: &World) -> bool {
+    std::sync::Arc::ptr_eq(&a.objects, &b.objects) && std::sync::Arc::ptr_eq(&a.models, &b.models)
 }
 
 /// `holds(:Occasion, +Interval, +TL)`.
