@@ -123,18 +123,7 @@ pub struct TableStats {
 impl<T> HandleTable<T> {
     /// A permanent entry (never reclaimed by backtracking).
     pub fn insert_kept(&mut self, value: T) -> usize {
-        let id = self.next;
-        self.next += 1;
-        self.entries.insert(
-            id,
-            Entry {
-                value,
-                scoped: false,
-                pins: 0,
-                kept: true,
-            },
-        );
-        id
+        self.insert(value, false, true)
     }
 
     /// The value of entry `id`, if it is alive.
@@ -188,15 +177,20 @@ impl<T> HandleTable<T> {
     }
 
     fn insert_scoped(&mut self, value: T) -> usize {
+        self.insert(value, true, false)
+    }
+
+    /// A new entry under an id never used before in this table.
+    fn insert(&mut self, value: T, scoped: bool, kept: bool) -> usize {
         let id = self.next;
         self.next += 1;
         self.entries.insert(
             id,
             Entry {
                 value,
-                scoped: true,
+                scoped,
                 pins: 0,
-                kept: false,
+                kept,
             },
         );
         id
