@@ -153,21 +153,27 @@ fn ten_objects_share_one_full_render() {
             &format!("spawn(b{k}, box, box(0.03, 0.03, 0.06), pose([{x}, 1.5, 0.91], [0,0,0,1]))"),
         );
     }
-    let before = m.ext::<SeeingCache>().full_renders;
+    // Renders of either kind: full windows, or target-first casts (the
+    // CPU's way for one object).
+    let renders = |m: &mut Machine| {
+        let c = m.ext::<SeeingCache>();
+        c.full_renders + c.target_casts
+    };
+    let before = renders(&mut m);
     for k in 0..10 {
         run(&mut m, &format!("visibility(pr2, b{k}, F), F > 0.5"));
     }
-    let used = m.ext::<SeeingCache>().full_renders - before;
+    let used = renders(&mut m) - before;
     // One window per object at most, and no more once they are rendered.
-    assert!(used <= 10, "{used}");
+    assert!((1..=10).contains(&used), "{used}");
     for k in 0..10 {
         run(&mut m, &format!("visibility(pr2, b{k}, F), F > 0.5"));
     }
-    assert_eq!(m.ext::<SeeingCache>().full_renders - before, used);
+    assert_eq!(renders(&mut m) - before, used);
     // A move is a new world state: a new render.
     run(&mut m, "set_pose(b0, pose([-1.45, 1.5, 0.95], [0,0,0,1]))");
     run(&mut m, "visibility(pr2, b0, F), F > 0.5");
-    assert_eq!(m.ext::<SeeingCache>().full_renders - before, used + 1);
+    assert_eq!(renders(&mut m) - before, used + 1);
 }
 
 /// Pixels of `id` that touch a pixel of another id (4-neighbours).

@@ -86,6 +86,21 @@ pub trait IdRenderer: Send {
             .sum()
     }
 
+    /// The two numbers CRAM's full render gives about one target (the
+    /// items `mask` marks by id) inside `window`, worked out without
+    /// rendering the whole window of the scene, or `None` where the back
+    /// end has no cheaper way than the full render (a rasteriser draws
+    /// everything anyway; the caller then renders, and caches, the window).
+    fn target_pixels(
+        &mut self,
+        _scene: &Scene,
+        _mask: &[bool],
+        _cam: &Camera,
+        _window: PixelRect,
+    ) -> Option<visibility::TargetPixels> {
+        None
+    }
+
     /// A short name for messages and benchmarks (`cpu`, `gpu`).
     fn name(&self) -> &'static str;
 }

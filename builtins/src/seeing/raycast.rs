@@ -17,6 +17,7 @@
 use super::camera::Camera;
 use super::image::{IdImage, PixelRect, BACKGROUND};
 use super::scene::Scene;
+use super::visibility::{depth_tolerance, TargetPixels};
 use super::IdRenderer;
 use rapier3d::glamx::{DVec3, Pose3, Vec3};
 use rapier3d::parry::partitioning::{Bvh, BvhBuildStrategy};
@@ -92,10 +93,24 @@ impl Prepared {
     /// exactly the parts it would meet in the whole scene: the image is
     /// the same.
     pub fn within(scene: &Scene, cam: &Camera, window: PixelRect) -> Prepared {
+        Prepared::within_where(scene, cam, window, |_| true)
+    }
+
+    /// [`Prepared::within`] for the items whose id `keep` accepts (the
+    /// target alone, or everything but the target).
+    pub fn within_where(
+        scene: &Scene,
+        cam: &Camera,
+        window: PixelRect,
+        keep: impl Fn(u32) -> bool,
+    ) -> Prepared {
         let planes = window_planes(cam, window);
         let mut parts = Vec::new();
         let mut boxes = Vec::new();
         for (k, it) in scene.items.iter().enumerate() {
+            if !keep(k as u32 + 1) {
+                continue;
+            }
             for p in &it.geometry.parts {
                 let pose = it.pose.compose(&p.local).to_f32();
                 let b = p.shape.compute_aabb(&pose);
@@ -115,33 +130,24 @@ impl Prepared {
         Prepared { bvh, parts }
     }
 
-    /// The ray of pixel `(u, v)`: a unit ray starting on the near plane,
-    /// its length to the far plane, and metres of depth per metre along it.
-    fn ray(cam: &Camera, u: u32, v: u32) -> (Ray, f32, f64) {
-        let d = cam.dir_cam(u as f64 + 0.5, v as f64 + 0.5);
-        let len = d.length();
-        let dw: DVec3 = cam.pose.q * d;
-        let start = cam.pose.t + dw * cam.near;
-        let dir = dw / len;
-        let ray = Ray::new(
-            Vec3::new(start.x as f32, start.y as f32, start.z as f32),
-            Vec3::new(dir.x as f32, dir.y as f32, dir.z as f32),
-        );
-        (ray, ((cam.far - cam.near) * len) as f32, 1.0 / len)
-    }
-
     /// The nearest hit of pixel `(u, v)` with depth in `[near, far]`; an
     /// exact tie between two parts goes to the lower id wherever the
     /// traversal meets both.
-    pub fn cast(&self, cam: &Camera, u: u32, v: u32) -> Option<Hit> {
+    pub fn cast(&self, rays: &Rays, u: u32, v: u32) -> Option<Hit> {
+        let (ray, max, per_m) = rays.pixel(u, v);
+        self.nearest(&ray, max, rays.near, per_m)
+    }
+
+    /// The nearest hit along `ray` within `max` (metres along it); `near`
+    /// and `per_m` turn its distance into depth.
+    fn nearest(&self, ray: &Ray, max: f32, near: f64, per_m: f64) -> Option<Hit> {
         if self.parts.is_empty() {
             return None;
         }
-        let (ray, max, per_m) = Prepared::ray(cam, u, v);
         let best: StdCell<Option<(f32, u32, usize)>> = StdCell::new(None);
-        self.bvh.cast_ray(&ray, max, |leaf, so_far| {
+        self.bvh.cast_ray(ray, max, |leaf, so_far| {
             let p = self.parts.get(leaf as usize)?;
-            let t = p.cast(&ray, so_far)?;
+            let t = p.cast(ray, so_far)?;
             let better = match best.get() {
                 None => true,
                 Some((bt, bid, _)) => t < bt || (t == bt && p.id < bid),
@@ -153,15 +159,15 @@ impl Prepared {
         });
         best.get().map(|(toi, id, part)| Hit {
             id,
-            depth: (cam.near + toi as f64 * per_m) as f32,
+            depth: (near + toi as f64 * per_m) as f32,
             part,
             toi,
         })
     }
 
     /// The world normal at a hit, turned to face the camera.
-    pub fn normal(&self, cam: &Camera, u: u32, v: u32, h: &Hit) -> Vec3 {
-        let (ray, _, _) = Prepared::ray(cam, u, v);
+    pub fn normal(&self, rays: &Rays, u: u32, v: u32, h: &Hit) -> Vec3 {
+        let (ray, _, _) = rays.pixel(u, v);
         let p = &self.parts[h.part];
         let n = match p.cylinder {
             Some((hh, r)) => {
@@ -184,6 +190,51 @@ impl Prepared {
         } else {
             n
         }
+    }
+}
+
+/// The rays of one camera's pixels, with what every pixel shares (the
+/// focal length, the image centre, the pose) worked out once: the same
+/// arithmetic as [`Camera::dir_cam`], so the same rays to the bit.
+pub struct Rays {
+    f: f64,
+    cx: f64,
+    cy: f64,
+    pose: crate::pose::Pose,
+    near: f64,
+    far: f64,
+}
+
+impl Rays {
+    /// The rays of `cam`.
+    pub fn of(cam: &Camera) -> Rays {
+        Rays {
+            f: cam.focal(),
+            cx: cam.width as f64 / 2.0,
+            cy: cam.height as f64 / 2.0,
+            pose: cam.pose,
+            near: cam.near,
+            far: cam.far,
+        }
+    }
+
+    /// The ray of pixel `(u, v)`: a unit ray starting on the near plane,
+    /// its length to the far plane, and metres of depth per metre along it.
+    fn pixel(&self, u: u32, v: u32) -> (Ray, f32, f64) {
+        let d = DVec3::new(
+            (u as f64 + 0.5 - self.cx) / self.f,
+            (v as f64 + 0.5 - self.cy) / self.f,
+            1.0,
+        );
+        let len = d.length();
+        let dw: DVec3 = self.pose.q * d;
+        let start = self.pose.t + dw * self.near;
+        let dir = dw / len;
+        let ray = Ray::new(
+            Vec3::new(start.x as f32, start.y as f32, start.z as f32),
+            Vec3::new(dir.x as f32, dir.y as f32, dir.z as f32),
+        );
+        (ray, ((self.far - self.near) * len) as f32, 1.0 / len)
     }
 }
 
@@ -342,10 +393,11 @@ impl CpuRenderer {
         }
         let w = cam.width as usize;
         let (y0, y1) = (r.y0 as usize, r.y1 as usize);
+        let rays = Rays::of(cam);
         let row = |k: usize, ids: &mut [u32], depth: &mut [f32]| {
             let v = (y0 + k) as u32;
             for u in r.x0..r.x1 {
-                let (id, d) = match prep.cast(cam, u, v) {
+                let (id, d) = match prep.cast(&rays, u, v) {
                     Some(h) => (h.id, h.depth),
                     None => (BACKGROUND, f32::INFINITY),
                 };
@@ -365,6 +417,73 @@ impl CpuRenderer {
                 row(k, ids, depth);
             }
         }
+    }
+
+    /// CRAM's full render, cast only where it matters for one target: the
+    /// target's bodies (the ids `mask` marks) alone first, and then, at
+    /// each pixel where they show, the rest of the scene, stopped at the
+    /// target's surface. A pixel shows the target in the full render
+    /// exactly when nothing else lies nearer (ties to the lower id, as
+    /// there), so the counts are those of the full render, at the price of
+    /// the target's few parts everywhere and short rays through the rest
+    /// where it shows (nothing behind the target is visited).
+    pub fn target_pixels(
+        &self,
+        scene: &Scene,
+        mask: &[bool],
+        cam: &Camera,
+        window: PixelRect,
+    ) -> TargetPixels {
+        let r = rect(cam, Some(window));
+        let mut out = TargetPixels {
+            seen: 0,
+            covering: vec![false; scene.items.len() + 1],
+        };
+        if r.is_empty() {
+            return out;
+        }
+        let marked = |id: u32| mask.get(id as usize).copied().unwrap_or(false);
+        let target = Prepared::within_where(scene, cam, r, marked);
+        let others = Prepared::within_where(scene, cam, r, |id| !marked(id));
+        let rays = Rays::of(cam);
+        // One row: how many pixels show the target, and the ids nearer
+        // than it by more than the depth tolerance.
+        let row = |v: u32| {
+            let mut seen = 0;
+            let mut covering: Vec<u32> = Vec::new();
+            for u in r.x0..r.x1 {
+                let (ray, max, per_m) = rays.pixel(u, v);
+                let Some(t) = target.nearest(&ray, max, rays.near, per_m) else {
+                    continue;
+                };
+                match others.nearest(&ray, t.toi, rays.near, per_m) {
+                    Some(h) if h.toi < t.toi || (h.toi == t.toi && h.id < t.id) => {
+                        if h.depth < t.depth - depth_tolerance(t.depth) && !covering.contains(&h.id)
+                        {
+                            covering.push(h.id);
+                        }
+                    }
+                    _ => seen += 1,
+                }
+            }
+            (seen, covering)
+        };
+        let rows: Vec<(usize, Vec<u32>)> = if parallel(r) {
+            (r.y0..r.y1)
+                .into_par_iter()
+                .with_min_len(min_rows(r))
+                .map(row)
+                .collect()
+        } else {
+            (r.y0..r.y1).map(row).collect()
+        };
+        for (seen, covering) in rows {
+            out.seen += seen;
+            for id in covering {
+                out.covering[id as usize] = true;
+            }
+        }
+        out
     }
 
     /// A picture for people: each item's colour, shaded by how squarely
@@ -389,18 +508,19 @@ impl CpuRenderer {
         let w = cam.width as usize;
         let mut px = vec![[0u8; 3]; w * (y1 - y0) as usize];
         let up = Vec3::new(0.3, 0.2, 1.0).normalize();
+        let rays = Rays::of(cam);
         px.par_chunks_mut(w.max(1))
             .enumerate()
             .for_each(|(k, row)| {
                 let v = y0 + k as u32;
                 for (u, out) in row.iter_mut().enumerate() {
                     let u = u as u32;
-                    *out = match prep.cast(cam, u, v) {
+                    *out = match prep.cast(&rays, u, v) {
                         None => [205, 215, 225],
                         Some(hit) if hit.id == BACKGROUND => [205, 215, 225],
                         Some(hit) => {
-                            let n = prep.normal(cam, u, v, &hit);
-                            let (ray, _, _) = Prepared::ray(cam, u, v);
+                            let n = prep.normal(&rays, u, v, &hit);
+                            let (ray, _, _) = rays.pixel(u, v);
                             let head = (-n.dot(ray.dir)).clamp(0.0, 1.0) as f64;
                             let sky = n.dot(up).max(0.0) as f64;
                             let s = 0.25 + 0.5 * head + 0.25 * sky;
@@ -439,9 +559,10 @@ impl IdRenderer for CpuRenderer {
             return 0;
         }
         let prep = Prepared::within(scene, cam, r);
+        let rays = Rays::of(cam);
         let row = |v: u32| {
             (r.x0..r.x1)
-                .filter(|&u| prep.cast(cam, u, v).is_some())
+                .filter(|&u| prep.cast(&rays, u, v).is_some())
                 .count()
         };
         if parallel(r) {
@@ -453,6 +574,16 @@ impl IdRenderer for CpuRenderer {
         } else {
             (r.y0..r.y1).map(row).sum()
         }
+    }
+
+    fn target_pixels(
+        &mut self,
+        scene: &Scene,
+        mask: &[bool],
+        cam: &Camera,
+        window: PixelRect,
+    ) -> Option<TargetPixels> {
+        Some(CpuRenderer::target_pixels(self, scene, mask, cam, window))
     }
 
     fn name(&self) -> &'static str {

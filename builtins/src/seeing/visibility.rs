@@ -106,12 +106,126 @@ pub struct SeeingCache {
     /// Calls made to a renderer for full-scene pixels (for tests and
     /// benchmarks: a warm cache makes none).
     pub full_renders: usize,
+    /// Questions answered by [`IdRenderer::target_pixels`] instead of a
+    /// full render.
+    pub target_casts: usize,
+    /// The last target-first answers, most recently used last: asking
+    /// about one object of one world state again costs no rays.
+    asked: Vec<Asked>,
+}
+
+/// How many target-first answers an engine remembers.
+pub const ASKED_ENTRIES: usize = 16;
+
+/// One remembered target-first answer.
+struct Asked {
+    key: Key,
+    mask: Vec<bool>,
+    win: PixelRect,
+    answer: TargetPixels,
+}
+
+/// What CRAM's full render says about one target inside its window.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TargetPixels {
+    /// Pixels that show the target.
+    pub seen: usize,
+    /// Indexed by id: the items that show, at some pixel where the target
+    /// alone would show, nearer than it by more than [`depth_tolerance`].
+    pub covering: Vec<bool>,
 }
 
 impl SeeingCache {
     /// Forget every render.
     pub fn clear(&mut self) {
         self.entries.clear();
+        self.asked.clear();
+    }
+
+    /// Is the cached full render of `scene` from `cam` (key `key`)
+    /// complete inside `win`?
+    fn complete(&self, key: &Key, cam: &Camera, win: PixelRect) -> bool {
+        let Some(e) = self.entries.iter().find(|e| e.key == *key) else {
+            return false;
+        };
+        let w = cam.width as usize;
+        (win.y0..win.y1).all(|v| {
+            let k = v as usize * w;
+            e.done[k + win.x0 as usize..k + win.x1 as usize]
+                .iter()
+                .all(|&d| d)
+        })
+    }
+
+    /// What the full render says about the target marked by `mask` inside
+    /// `win`: from a cached full render when one holds the window, or a
+    /// remembered answer about the same target, else cast target-first
+    /// where the renderer can ([`IdRenderer::target_pixels`]), else from a
+    /// full render of the window (then cached). `solo`, the target's
+    /// bodies alone, is needed for the occluders on the full-render path
+    /// (without it, `covering` is left empty there).
+    fn target(
+        &mut self,
+        r: &mut dyn IdRenderer,
+        scene: &Scene,
+        mask: &[bool],
+        cam: &Camera,
+        win: PixelRect,
+        solo: Option<&Scene>,
+    ) -> TargetPixels {
+        let key = Key::of(scene, cam, r.name());
+        if !self.complete(&key, cam, win) {
+            let asked = |t: &Asked| t.key == key && t.mask == mask && t.win == win;
+            if let Some(i) = self.asked.iter().position(asked) {
+                let t = self.asked.remove(i);
+                let out = t.answer.clone();
+                self.asked.push(t);
+                return out;
+            }
+            if let Some(answer) = r.target_pixels(scene, mask, cam, win) {
+                self.target_casts += 1;
+                if self.asked.len() >= ASKED_ENTRIES {
+                    self.asked.remove(0);
+                }
+                self.asked.push(Asked {
+                    key,
+                    mask: mask.to_vec(),
+                    win,
+                    answer: answer.clone(),
+                });
+                return answer;
+            }
+        }
+        let mut img = match self.scratch.take() {
+            Some(img) if img.width == cam.width && img.height == cam.height => img,
+            _ => IdImage::new(cam.width, cam.height),
+        };
+        if let Some(solo) = solo {
+            r.render_into(solo, cam, win, &mut img);
+        }
+        let full = self.full(r, scene, cam, win);
+        let mut out = TargetPixels {
+            seen: count_in(full, win, |i| mask[i as usize]),
+            covering: vec![false; scene.items.len() + 1],
+        };
+        if solo.is_some() {
+            let wd = cam.width as usize;
+            for v in win.y0..win.y1 {
+                for u in win.x0..win.x1 {
+                    let k = v as usize * wd + u as usize;
+                    let f = full.ids[k] as usize;
+                    if img.ids[k] != BACKGROUND
+                        && f != BACKGROUND as usize
+                        && !mask[f]
+                        && full.depth[k] < img.depth[k] - depth_tolerance(img.depth[k])
+                    {
+                        out.covering[f] = true;
+                    }
+                }
+            }
+        }
+        self.scratch = Some(img);
+        out
     }
 
     /// The full render of `scene` from `cam`, complete at least inside
@@ -307,8 +421,7 @@ pub fn visible_count(
         return 0;
     };
     let (scene, mask) = scene_and_mask(w, &bodies);
-    let img = cache.full(r, &scene, cam, win);
-    count_in(img, win, |i| mask[i as usize])
+    cache.target(r, &scene, &mask, cam, win, None).seen
 }
 
 /// The visibility fraction of `t` seen by `cam`, in [0, 1].
@@ -351,30 +464,10 @@ pub fn occluders(
     let Some(win) = window_of(cam, w, &bodies) else {
         return Vec::new();
     };
-    let mut solo = match cache.scratch.take() {
-        Some(img) if img.width == cam.width && img.height == cam.height => img,
-        _ => IdImage::new(cam.width, cam.height),
-    };
-    r.render_into(&Scene::of_bodies(w, &bodies), cam, win, &mut solo);
     let (scene, mask) = scene_and_mask(w, &bodies);
-    let full = cache.full(r, &scene, cam, win);
-    let mut hit = vec![false; scene.items.len() + 1];
-    let wd = cam.width as usize;
-    for v in win.y0..win.y1 {
-        for u in win.x0..win.x1 {
-            let k = v as usize * wd + u as usize;
-            let f = full.ids[k] as usize;
-            if solo.ids[k] != BACKGROUND
-                && f != BACKGROUND as usize
-                && !mask[f]
-                && full.depth[k] < solo.depth[k] - depth_tolerance(solo.depth[k])
-            {
-                hit[f] = true;
-            }
-        }
-    }
-    cache.scratch = Some(solo);
-    bodies_hit(&scene, &hit)
+    let solo = Scene::of_bodies(w, &bodies);
+    let t = cache.target(r, &scene, &mask, cam, win, Some(&solo));
+    bodies_hit(&scene, &t.covering)
 }
 
 /// Every body with at least one pixel in the full render from `cam`, in
@@ -530,8 +623,81 @@ mod tests {
         // Another world state is another render.
         let mut w2 = w.clone();
         w2.object_mut(0).pose = Pose::from_xyz(2.0, -0.9, 0.5);
+        // (cast target-first on the CPU, so no full render).
         visibility(&w2, &c, Target::Object(3), &mut CpuRenderer, &mut cache);
+        assert_eq!((cache.full_renders, cache.target_casts), (1, 1));
+        // A renderer without a target-first way renders the window.
+        visibility(&w2, &c, Target::Object(3), &mut FullOnly, &mut cache);
         assert_eq!(cache.full_renders, 2);
+    }
+
+    /// The CPU ray caster without its target-first casting: every question
+    /// goes through the full render, as on a rasteriser.
+    struct FullOnly;
+
+    impl IdRenderer for FullOnly {
+        fn render_ids(&mut self, s: &Scene, c: &Camera, w: Option<PixelRect>) -> IdImage {
+            CpuRenderer.render_ids(s, c, w)
+        }
+        fn name(&self) -> &'static str {
+            "full-only"
+        }
+    }
+
+    /// A small pseudo-random generator for scenes (the tests need no
+    /// statistics, only many different cases that repeat).
+    fn lcg(state: &mut u64) -> f64 {
+        *state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (*state >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    #[test]
+    fn target_first_casting_gives_the_full_renders_counts() {
+        let mut st = 7u64;
+        let mut compared = (0, 0);
+        for case in 0..40 {
+            let n = 3 + case % 6;
+            let objs: Vec<Object> = (0..n)
+                .map(|k| {
+                    let mut r = || lcg(&mut st);
+                    let at = [1.0 + 2.0 * r(), -0.6 + 1.2 * r(), -0.4 + 0.8 * r()];
+                    let spec = match k % 3 {
+                        0 => ShapeSpec::Box(0.05 + 0.3 * r(), 0.05 + 0.3 * r(), 0.05 + 0.3 * r()),
+                        1 => ShapeSpec::Sphere(0.03 + 0.15 * r()),
+                        _ => ShapeSpec::Cylinder(0.03 + 0.1 * r(), 0.05 + 0.3 * r()),
+                    };
+                    // Round coordinates too: faces that meet exactly.
+                    let at = if case % 4 == 0 {
+                        at.map(|x| (x * 10.0).round() / 10.0)
+                    } else {
+                        at
+                    };
+                    obj(&format!("o{k}"), spec, at)
+                })
+                .collect();
+            let w = world(objs);
+            let c = cam_at([0.0; 3], [1.0, 0.0, 0.0]);
+            for k in 0..n {
+                let t = Target::Object(k);
+                let mut a = SeeingCache::default();
+                let mut b = SeeingCache::default();
+                let fast = visible_count(&w, &c, t, &mut CpuRenderer, &mut a);
+                let full = visible_count(&w, &c, t, &mut FullOnly, &mut b);
+                assert_eq!(fast, full, "case {case} object {k}");
+                let fast = occluders(&w, &c, t, &mut CpuRenderer, &mut a);
+                let full = occluders(&w, &c, t, &mut FullOnly, &mut b);
+                assert_eq!(fast, full, "case {case} object {k}");
+                assert_eq!(a.full_renders, 0);
+                compared.0 += 1;
+                if !fast.is_empty() {
+                    compared.1 += 1;
+                }
+            }
+        }
+        // The scenes do hide things: the occluder lists are not all empty.
+        assert!(compared.1 > 10, "{compared:?}");
     }
 
     #[test]
