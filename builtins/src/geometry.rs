@@ -119,7 +119,11 @@ pub fn above(w: &World, o: Target, s: Target) -> bool {
 /// the first surface hit.
 pub fn surface_below(w: &World, b: BodyId, x: f64, y: f64, z0: f64) -> Option<f64> {
     let g = w.body_geometry(b)?;
-    let pose = w.body_pose(b);
+    surface_below_geometry(g, &w.body_pose(b), x, y, z0)
+}
+
+/// [`surface_below`] for a geometry at `pose`.
+pub fn surface_below_geometry(g: &Geometry, pose: &Pose, x: f64, y: f64, z0: f64) -> Option<f64> {
     let ray = Ray::new(
         Vec3::new(x as f32, y as f32, z0 as f32),
         Vec3::new(0.0, 0.0, -1.0),

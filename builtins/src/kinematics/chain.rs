@@ -153,6 +153,10 @@ pub struct Chain {
     tail_r: DMat3,
     /// ... and translation.
     tail_t: DVec3,
+    /// A digest of everything the chain's kinematics depend on (segments,
+    /// limits, tail), so that a cache of IK answers can tell chains apart
+    /// without holding them.
+    pub(crate) digest: u64,
 }
 
 /// The rotation taking z onto `axis`.
@@ -313,17 +317,48 @@ impl Chain {
             tail: cur,
             tail_r: DMat3::IDENTITY,
             tail_t: DVec3::ZERO,
+            digest: 0,
         };
         c.set_tail(cur);
         Ok(c)
     }
 
-    /// Set the constant frame after the last joint.
+    /// Set the constant frame after the last joint (and the digest, which
+    /// covers it).
     fn set_tail(&mut self, tail: Pose) {
         let a = self.segs.last().map_or(DMat3::IDENTITY, |s| align(s.axis));
         self.tail = tail;
         self.tail_r = a.transpose() * DMat3::from_quat(tail.q);
         self.tail_t = a.transpose() * tail.t;
+        self.digest = self.digest_of();
+    }
+
+    /// FNV-1a over the bits of every number the kinematics use.
+    fn digest_of(&self) -> u64 {
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        let mut eat = |x: u64| {
+            h = (h ^ x).wrapping_mul(0x0100_0000_01b3);
+        };
+        let pose = |p: &Pose| [p.t.x, p.t.y, p.t.z, p.q.x, p.q.y, p.q.z, p.q.w];
+        for sg in &self.segs {
+            for x in pose(&sg.pre) {
+                eat(x.to_bits());
+            }
+            for x in [sg.axis.x, sg.axis.y, sg.axis.z, sg.mult, sg.offset] {
+                eat(x.to_bits());
+            }
+            eat(sg.prismatic as u64);
+            eat(sg.var as u64);
+        }
+        for k in 0..self.joints.len() {
+            eat(self.lower[k].to_bits());
+            eat(self.upper[k].to_bits());
+            eat(self.continuous[k] as u64);
+        }
+        for x in pose(&self.tail) {
+            eat(x.to_bits());
+        }
+        h
     }
 
     /// The tip pose from the last segment's moved frame.

@@ -41,12 +41,23 @@
 //! would be out of reach (`Chain::pose_within_reach`), is refused before
 //! any iteration. The work is bounded by
 //! `(1 + restarts) · max_iters` iterations of at most 8 damping retries.
+//!
+//! The attempt from the seed uses no random numbers, so its outcome is a
+//! function of the chain, the base, the target, the seed and the options;
+//! [`solve`] remembers the last [`FIRST_ATTEMPTS`] of them per thread.
+//! Projection asks the same question again and again (`blocking` in every
+//! stored world of a pick-up, where the robot has not moved), and a hit
+//! skips the attempt without changing the answer or the random stream: a
+//! remembered failure goes straight to the restarts, drawing what it drew
+//! before.
 
 use crate::kinematics::chain::Chain;
 use crate::pose::Pose;
 use envision_interpreter::library::system::Rng;
 use rapier3d::glamx::{DQuat, DVec3};
 use rapier3d::na::{Matrix6, Vector6};
+use std::cell::RefCell;
+use std::collections::VecDeque;
 use std::f64::consts::PI;
 
 /// What the solver must match.
@@ -145,7 +156,7 @@ pub fn solve(
     opts: &IkOptions,
     rng: &mut Rng,
 ) -> Option<IkSolution> {
-    solve_with_stats(
+    solve_inner(
         chain,
         base_world,
         target,
@@ -153,7 +164,49 @@ pub fn solve(
         opts,
         rng,
         &mut IkStats::default(),
+        true,
     )
+}
+
+/// How many first-attempt outcomes a thread remembers.
+pub const FIRST_ATTEMPTS: usize = 64;
+
+/// What a first attempt depends on, as bits: the chain's digest, the base
+/// and target poses, the options and the seed.
+type FirstKey = Vec<u64>;
+
+thread_local! {
+    /// The last first-attempt outcomes of this thread, most recent last
+    /// (a cache of a pure function: per thread, so no lock; bounded).
+    static FIRST: RefCell<VecDeque<(FirstKey, Option<IkSolution>)>> =
+        const { RefCell::new(VecDeque::new()) };
+    /// How many first attempts this thread answered from [`FIRST`].
+    static FIRST_HITS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+}
+
+/// How many first attempts this thread has answered from its cache (for
+/// tests and benchmarks).
+pub fn first_attempt_hits() -> usize {
+    FIRST_HITS.get()
+}
+
+fn first_key(
+    chain: &Chain,
+    base: &Pose,
+    target: &Pose,
+    seed: &[f64],
+    opts: &IkOptions,
+) -> FirstKey {
+    let pose = |p: &Pose| [p.t.x, p.t.y, p.t.z, p.q.x, p.q.y, p.q.z, p.q.w];
+    let mut k = Vec::with_capacity(20 + seed.len());
+    k.push(chain.digest);
+    k.extend(pose(base).iter().chain(&pose(target)).map(|x| x.to_bits()));
+    k.push(opts.mode as u64);
+    k.push(opts.pos_tol.to_bits());
+    k.push(opts.rot_tol.to_bits());
+    k.push(opts.max_iters as u64);
+    k.extend(seed.iter().map(|x| x.to_bits()));
+    k
 }
 
 /// [`solve`], counting the work into `stats`.
@@ -165,6 +218,22 @@ pub fn solve_with_stats(
     opts: &IkOptions,
     rng: &mut Rng,
     stats: &mut IkStats,
+) -> Option<IkSolution> {
+    solve_inner(chain, base_world, target, seed, opts, rng, stats, false)
+}
+
+/// [`solve_with_stats`], looking the first attempt up in (and adding it
+/// to) the thread's cache when `remember` is set.
+#[allow(clippy::too_many_arguments)]
+fn solve_inner(
+    chain: &Chain,
+    base_world: &Pose,
+    target: &Pose,
+    seed: &[f64],
+    opts: &IkOptions,
+    rng: &mut Rng,
+    stats: &mut IkStats,
+    remember: bool,
 ) -> Option<IkSolution> {
     let n = chain.dof();
     if !target.t.is_finite() || !target.q.is_finite() {
@@ -179,7 +248,25 @@ pub fn solve_with_stats(
     }
     let target = Pose::new(target.t, target.q);
     let mut w = Work::new(chain, n);
+    let key = remember.then(|| first_key(chain, base_world, &target, seed, opts));
+    let known = key.as_ref().and_then(|k| {
+        FIRST.with_borrow_mut(|c| {
+            let i = c.iter().position(|(e, _)| e == k)?;
+            let hit = c.remove(i)?;
+            FIRST_HITS.set(FIRST_HITS.get() + 1);
+            let out = hit.1.clone();
+            c.push_back(hit);
+            Some(out)
+        })
+    });
     for attempt in 0..=opts.restarts {
+        if attempt == 0 {
+            match &known {
+                Some(Some(s)) => return Some(s.clone()),
+                Some(None) => continue,
+                None => {}
+            }
+        }
         stats.attempts += 1;
         if attempt == 0 {
             for k in 0..n {
@@ -195,8 +282,19 @@ pub fn solve_with_stats(
             }
         }
         chain.normalize(&mut w.q);
-        if let Some(s) = w.run(chain, base_world, &target, opts, attempt == 0, stats) {
-            return Some(s);
+        let found = w.run(chain, base_world, &target, opts, attempt == 0, stats);
+        if attempt == 0 {
+            if let Some(k) = key.clone() {
+                FIRST.with_borrow_mut(|c| {
+                    if c.len() >= FIRST_ATTEMPTS {
+                        c.pop_front();
+                    }
+                    c.push_back((k, found.clone()));
+                });
+            }
+        }
+        if found.is_some() {
+            return found;
         }
     }
     None
@@ -505,6 +603,51 @@ mod tests {
             }
         }
         (ok, stats)
+    }
+
+    #[test]
+    fn remembered_first_attempts_change_no_answer_and_no_random_draw() {
+        let c = arm();
+        let base = Pose::from_xyz(-1.0, 0.0, 0.8);
+        let opts = IkOptions::default();
+        let mut gen = Rng::seeded(23);
+        // Targets each asked three times, from seeds that reach at once and
+        // from seeds that need restarts (and one out of reach), mixed with
+        // the other arm's chain (a different digest).
+        let other = Chain::new(&kb_pr2(), "torso_lift_link", "l_gripper_tool_frame").unwrap();
+        assert_ne!(c.digest, other.digest);
+        let mut asks = Vec::new();
+        for _ in 0..12 {
+            let q = random_q(&c, &mut gen);
+            let target = c.tip_pose(&base, &q);
+            let near: Vec<f64> = q.iter().map(|v| v + 0.05).collect();
+            asks.push((target, near));
+            asks.push((target, vec![0.0; c.dof()]));
+        }
+        asks.push((Pose::from_xyz(3.0, 0.0, 0.8), vec![0.0; c.dof()]));
+        let asks: Vec<_> = asks.iter().cycle().take(asks.len() * 3).collect();
+        let (mut r1, mut r2) = (Rng::seeded(9), Rng::seeded(9));
+        let (hits0, mut solved) = (first_attempt_hits(), 0);
+        for (k, (target, seed)) in asks.iter().enumerate() {
+            let chain = if k % 5 == 4 { &other } else { &c };
+            let mut st = IkStats::default();
+            let plain = solve_with_stats(chain, &base, target, seed, &opts, &mut r1, &mut st);
+            let fast = solve(chain, &base, target, seed, &opts, &mut r2);
+            assert_eq!(
+                plain.as_ref().map(|s| &s.q),
+                fast.as_ref().map(|s| &s.q),
+                "ask {k}"
+            );
+            assert_eq!(r1.float(), r2.float(), "ask {k}: the random streams parted");
+            solved += plain.is_some() as usize;
+        }
+        // Every question was asked three times; those refused before any
+        // attempt (out of reach, for the right arm or the left) never look.
+        let hits = first_attempt_hits() - hits0;
+        assert!(hits > asks.len() / 2, "{hits}");
+        assert!(solved > asks.len() / 2, "{solved}");
+        // The cache stays bounded.
+        assert!(FIRST.with_borrow(|f| f.len()) <= FIRST_ATTEMPTS);
     }
 
     #[test]

@@ -538,7 +538,8 @@ fn sample_bases(
     // Ground is required only in a world that models it under the robot
     // where it stands now: the IAI kitchen, like many scenes made for
     // PyBullet, has no floor, and there every pose is on the floor.
-    let grounded = stand::base_supported(&world, r, &world.models[r].base);
+    let footing = stand::Footing::of(&world, r);
+    let grounded = footing.supported(&world.models[r].base);
     while tries < max && misses < MAX_MISSES {
         tries += 1;
         // The engine's one generator: `set_random(seed(N))` makes the
@@ -548,18 +549,16 @@ fn sample_bases(
             [g.float(), g.float(), g.float()]
         };
         let base = stand::candidate(at, front, z, band, u);
-        let ok = (!grounded || stand::base_supported(&world, r, &base))
-            && stand::base_free(&world, r, &base)
-            && {
-                let w2 = stand::moved(&world, r, &base);
-                match &check {
-                    Check::Reach(arms, gs) => {
-                        let rng = m.ext::<Rng>();
-                        reach::reachable(&w2, r, o, arms, gs, rng)
-                    }
-                    Check::See(cam) => sees(&w2, r, o, cam, &flags)?,
+        let ok = (!grounded || footing.supported(&base)) && footing.free(&base) && {
+            let w2 = stand::moved(&world, r, &base);
+            match &check {
+                Check::Reach(arms, gs) => {
+                    let rng = m.ext::<Rng>();
+                    reach::reachable(&w2, r, o, arms, gs, rng)
                 }
-            };
+                Check::See(cam) => sees(&w2, r, o, cam, &flags)?,
+            }
+        };
         if !ok {
             misses += 1;
             continue;

@@ -18,7 +18,7 @@
 
 use crate::geometry;
 use crate::pose::Pose;
-use crate::world::shapes::Bbox;
+use crate::world::shapes::{Bbox, Geometry};
 use crate::world::urdf::{JointKind, ModelDef};
 use crate::world::{BodyId, World};
 use rapier3d::glamx::{DQuat, DVec3};
@@ -58,59 +58,105 @@ pub fn base_box(w: &World, robot: usize) -> Bbox {
     b
 }
 
-/// Would the robot's base links be free of the world with the base at
-/// `base` (touching allowed, as for `poses_on/3`)? Objects attached to the
-/// robot travel with it and are not obstacles.
-pub fn base_free(w: &World, robot: usize, base: &Pose) -> bool {
-    let md = &w.models[robot];
-    let inv = md.base.inverse();
-    let mut except: Vec<BodyId> = w.target_bodies(crate::world::Target::Model(robot));
-    for (i, o) in w.objects.iter().enumerate() {
-        if o.attached.is_some_and(|a| a.model == md.name) {
-            except.push(BodyId::Object(i));
-        }
-    }
-    base_links(&md.def).into_iter().all(|l| {
-        md.def.links[l].geometry.as_ref().is_none_or(|g| {
-            let p = base.compose(&inv.compose(&md.links[l]));
-            geometry::collision_free(w, g, &p, &except)
-        })
-    })
+/// What the two tests of a candidate base pose need of a world, gathered
+/// once for all the candidates of a sampling: the base links in the base
+/// frame, and every other body with its pose and world box (a kitchen's
+/// boxes computed once, not once per base link, corner and candidate).
+pub struct Footing<'w> {
+    /// The base links' geometry and pose in the base frame.
+    links: Vec<(&'w Geometry, Pose)>,
+    /// The base links' box in the base frame.
+    footprint: Bbox,
+    /// Bodies not of the robot: whether they are obstacles (not attached
+    /// to it), their geometry, pose and world box.
+    others: Vec<(bool, &'w Geometry, Pose, Bbox)>,
 }
 
-/// Does the robot stand on something with the base at `base`? Under the
-/// centre and each corner of the base links' footprint a surface of the
-/// world (not of the robot) must lie within [`GROUND_TOLERANCE`] of the
-/// base's height: a pose past the floor's edge, or beyond a wall where no
-/// floor is, is not a place to stand.
-pub fn base_supported(w: &World, robot: usize, base: &Pose) -> bool {
-    let bb = base_box(w, robot);
-    if bb.is_empty() {
-        return true;
+impl<'w> Footing<'w> {
+    /// The footing of `robot` in `w`.
+    pub fn of(w: &'w World, robot: usize) -> Footing<'w> {
+        let md = &w.models[robot];
+        let inv = md.base.inverse();
+        let links: Vec<(&Geometry, Pose)> = base_links(&md.def)
+            .into_iter()
+            .filter_map(|l| {
+                let g = md.def.links[l].geometry.as_ref()?;
+                Some((&**g, inv.compose(&md.links[l])))
+            })
+            .collect();
+        let footprint = links
+            .iter()
+            .fold(Bbox::EMPTY, |b, (g, p)| b.merged(&g.world_box(p)));
+        let own = w.target_bodies(crate::world::Target::Model(robot));
+        let others = w
+            .bodies()
+            .into_iter()
+            .filter(|b| !own.contains(b))
+            .filter_map(|b| {
+                let g = w.body_geometry(b)?;
+                let p = w.body_pose(b);
+                let attached = match b {
+                    BodyId::Object(i) => w.objects[i].attached.is_some_and(|a| a.model == md.name),
+                    BodyId::Link(..) => false,
+                };
+                Some((!attached, &**g, p, g.world_box(&p)))
+            })
+            .collect();
+        Footing {
+            links,
+            footprint,
+            others,
+        }
     }
-    let own = w.target_bodies(crate::world::Target::Model(robot));
-    let others: Vec<BodyId> = w
-        .bodies()
-        .into_iter()
-        .filter(|b| !own.contains(b))
-        .collect();
-    let z = base.t.z;
-    let c = bb.center();
-    let points = [
-        (c.x, c.y),
-        (bb.min.x, bb.min.y),
-        (bb.min.x, bb.max.y),
-        (bb.max.x, bb.min.y),
-        (bb.max.x, bb.max.y),
-    ];
-    points.iter().all(|&(x, y)| {
-        let p = base.apply(DVec3::new(x, y, 0.0));
-        others.iter().any(|&b| {
-            w.body_box(b).min.z <= z + GROUND_TOLERANCE
-                && geometry::surface_below(w, b, p.x, p.y, z + GROUND_TOLERANCE)
-                    .is_some_and(|s| (s - z).abs() <= GROUND_TOLERANCE)
+
+    /// Would the robot's base links be free of the world with the base at
+    /// `base` (touching allowed, as for `poses_on/3`)? Objects attached to
+    /// the robot travel with it and are not obstacles.
+    pub fn free(&self, base: &Pose) -> bool {
+        self.links.iter().all(|(g, local)| {
+            let p = base.compose(local);
+            let gb = g.world_box(&p);
+            self.others.iter().all(|&(obstacle, og, op, ob)| {
+                !obstacle || !gb.intersects(&ob) || !geometry::intersecting(g, &p, og, &op)
+            })
         })
-    })
+    }
+
+    /// Does the robot stand on something with the base at `base`? Under
+    /// the centre and each corner of the base links' footprint a surface of
+    /// the world (not of the robot) must lie within [`GROUND_TOLERANCE`] of
+    /// the base's height: a pose past the floor's edge, or beyond a wall
+    /// where no floor is, is not a place to stand.
+    pub fn supported(&self, base: &Pose) -> bool {
+        let bb = self.footprint;
+        if bb.is_empty() {
+            return true;
+        }
+        let z = base.t.z;
+        let c = bb.center();
+        let points = [
+            (c.x, c.y),
+            (bb.min.x, bb.min.y),
+            (bb.min.x, bb.max.y),
+            (bb.max.x, bb.min.y),
+            (bb.max.x, bb.max.y),
+        ];
+        // A body whose box lies clearly beside the point cannot be under it
+        // (the margin is far above the f32 rounding of the vertical ray).
+        const BESIDE: f64 = 1e-4;
+        points.iter().all(|&(x, y)| {
+            let p = base.apply(DVec3::new(x, y, 0.0));
+            self.others.iter().any(|&(_, g, pose, ob)| {
+                ob.min.z <= z + GROUND_TOLERANCE
+                    && p.x >= ob.min.x - BESIDE
+                    && p.x <= ob.max.x + BESIDE
+                    && p.y >= ob.min.y - BESIDE
+                    && p.y <= ob.max.y + BESIDE
+                    && geometry::surface_below_geometry(g, &pose, p.x, p.y, z + GROUND_TOLERANCE)
+                        .is_some_and(|s| (s - z).abs() <= GROUND_TOLERANCE)
+            })
+        })
+    }
 }
 
 /// How far the ground under a base may lie from the base's height, metres.
