@@ -376,6 +376,11 @@ impl Chain {
         self
     }
 
+    /// A digest of everything the chain's kinematics depend on.
+    pub fn digest(&self) -> u64 {
+        self.digest
+    }
+
     /// Number of variables.
     pub fn dof(&self) -> usize {
         self.joints.len()

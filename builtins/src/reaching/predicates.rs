@@ -384,8 +384,21 @@ fn blocking(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
         };
         let arms = robot_arms(m, w, r)?;
         let gs = grasps_of(m, w, o, &pred)?;
-        let rng = m.ext::<Rng>();
-        let Some(bodies) = reach::blockers(w, r, o, &arms, &gs, tol, rng) else {
+        // A function of the world: the search draws from a generator
+        // seeded by the question, and an answer is remembered.
+        let key = reach::blocking_key(w, r, o, &arms, &gs, tol);
+        let known = m.ext::<BlockingAnswers>().get(&key.bits);
+        let found = match known {
+            Some(a) => a,
+            None => {
+                let mut rng = Rng::seeded(key.seed);
+                let a = reach::blockers(w, r, o, &arms, &gs, tol, &mut rng);
+                m.ext::<BlockingAnswers>()
+                    .put(key.bits, key.held, a.clone());
+                a
+            }
+        };
+        let Some(bodies) = found else {
             return Ok(None);
         };
         Ok(Some(
@@ -400,6 +413,50 @@ fn blocking(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     };
     let l = m.heap.list(&cells);
     Ok(m.unify(args[3], l))
+}
+
+/// The last answers of `blocking/4` per engine, most recently used last
+/// (exact: equal keys have equal answers, [`reach::blocking_key`]);
+/// projection asks it in event after event where the robot's arms, the
+/// object and everything around them are where they were.
+#[derive(Default)]
+struct BlockingAnswers(Vec<BlockingAnswer>);
+
+/// One remembered answer: the key, the geometries its addresses name
+/// (kept alive), and the blockers (`None`: no reaching configuration).
+struct BlockingAnswer {
+    key: Vec<u64>,
+    _held: Vec<std::sync::Arc<crate::world::shapes::Geometry>>,
+    answer: Option<Vec<crate::world::BodyId>>,
+}
+
+/// How many answers [`BlockingAnswers`] keeps.
+const BLOCKING_ANSWERS: usize = 32;
+
+impl BlockingAnswers {
+    fn get(&mut self, key: &[u64]) -> Option<Option<Vec<crate::world::BodyId>>> {
+        let i = self.0.iter().position(|e| e.key == key)?;
+        let e = self.0.remove(i);
+        let a = e.answer.clone();
+        self.0.push(e);
+        Some(a)
+    }
+
+    fn put(
+        &mut self,
+        key: Vec<u64>,
+        held: Vec<std::sync::Arc<crate::world::shapes::Geometry>>,
+        answer: Option<Vec<crate::world::BodyId>>,
+    ) {
+        if self.0.len() >= BLOCKING_ANSWERS {
+            self.0.remove(0);
+        }
+        self.0.push(BlockingAnswer {
+            key,
+            _held: held,
+            answer,
+        });
+    }
 }
 
 /// The point a camera looks at for a target term: a pose's position, or

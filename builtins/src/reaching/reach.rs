@@ -15,6 +15,7 @@ use crate::kinematics::chain::{Chain, ChainError};
 use crate::kinematics::ik::{self, IkMode, IkOptions};
 use crate::pose::Pose;
 use crate::reaching::grasps::{self, Grasp};
+use crate::world::objects::Model;
 use crate::world::shapes::{part_box, Bbox, Geometry};
 use crate::world::urdf::ModelDef;
 use crate::world::{BodyId, Target, World};
@@ -275,6 +276,27 @@ impl<'w> Obstacles<'w> {
     }
 }
 
+/// The arm's links ([`arm_links`]) and every link's world pose with the
+/// arm at `q`: only the arm's links are worked out again (the rest of the
+/// model's poses are kept), to the bit what writing `q` into a copy of the
+/// model and updating it gives.
+pub fn arm_poses(md: &Model, arm: &Arm, q: &[f64]) -> (Vec<usize>, Vec<Pose>) {
+    let links = arm_links(&md.def, &arm.chain);
+    let mut on = vec![false; md.def.links.len()];
+    for &l in &links {
+        on[l] = true;
+    }
+    let mut joints = md.joints.clone();
+    for (&j, &v) in arm.chain.joints.iter().zip(q) {
+        if let Some(x) = joints.get_mut(j) {
+            *x = v;
+        }
+    }
+    let mut poses = md.links.clone();
+    md.def.forward_kinematics_of(&mut poses, &joints, |l| on[l]);
+    (links, poses)
+}
+
 /// [`collisions`] against obstacles gathered once.
 pub fn collisions_with(
     w: &World,
@@ -284,13 +306,13 @@ pub fn collisions_with(
     q: &[f64],
     depth: f64,
 ) -> Vec<BodyId> {
-    let mut md = crate::world::objects::Model::clone(&w.models[robot]);
-    arm.chain.write(&mut md, q);
-    let mine: Vec<(&Geometry, Pose, Bbox)> = arm_links(&md.def, &arm.chain)
+    let md = &w.models[robot];
+    let (links, poses) = arm_poses(md, arm, q);
+    let mine: Vec<(&Geometry, Pose, Bbox)> = links
         .into_iter()
         .filter_map(|l| {
             let g = md.def.links[l].geometry.as_ref()?;
-            let p = md.links[l];
+            let p = poses[l];
             Some((&**g, p, g.world_box(&p)))
         })
         .collect();
@@ -309,6 +331,121 @@ pub fn collisions_with(
         }
     }
     out
+}
+
+/// What [`blockers`]'s answer depends on, as bits: the robot's base and
+/// the joints that move its arms or what they hang from (not its head),
+/// the arms' chains, the grasps, the tolerance, the object, and every
+/// other body (its pose, its geometry by address, what holds it). Two
+/// questions with equal keys have the same answer when the search draws
+/// its random numbers from a generator seeded by the question (the key
+/// without the addresses, [`BlockingKey::seed`], so that the same question
+/// in another engine or run, where the geometries live elsewhere, draws
+/// the same numbers): that makes `blocking/4` a function of the world, as
+/// `visible/3` is, and lets an engine remember its answers. The
+/// geometries come back too: whoever keeps the key keeps them alive, so
+/// that their addresses are not reused while it is kept.
+pub fn blocking_key(
+    w: &World,
+    robot: usize,
+    obj: usize,
+    arms: &[Arm],
+    grasps: &[Grasp],
+    tol: f64,
+) -> BlockingKey {
+    let md = &w.models[robot];
+    let def = &md.def;
+    let pose = |p: &Pose| [p.t.x, p.t.y, p.t.z, p.q.x, p.q.y, p.q.z, p.q.w].map(f64::to_bits);
+    let mut k: Vec<u64> = Vec::with_capacity(256);
+    let mut held = Vec::new();
+    let mut addresses = Vec::new();
+    k.push(robot as u64);
+    k.push(obj as u64);
+    k.push(tol.to_bits());
+    k.extend(pose(&md.base));
+    // The links whose poses the arms' questions read: each arm's links,
+    // and every ancestor of its chain's base (the torso under the arm).
+    let mut parent_joint = vec![usize::MAX; def.links.len()];
+    for (j, jd) in def.joints.iter().enumerate() {
+        parent_joint[jd.child] = j;
+    }
+    let mut relevant = vec![false; def.joints.len()];
+    for a in arms {
+        k.push(a.chain.digest());
+        let mut l = a.chain.base_link;
+        while let Some(&j) = parent_joint.get(l).filter(|&&j| j != usize::MAX) {
+            relevant[j] = true;
+            l = def.joints[j].parent;
+        }
+        for l in arm_links(def, &a.chain) {
+            if let Some(&j) = parent_joint.get(l).filter(|&&j| j != usize::MAX) {
+                relevant[j] = true;
+            }
+        }
+    }
+    for (j, &on) in relevant.iter().enumerate() {
+        if on {
+            k.push(j as u64);
+            k.push(md.joints.get(j).copied().unwrap_or(0.0).to_bits());
+        }
+    }
+    for g in grasps {
+        k.push(atom_bits(g.name));
+        k.extend(pose(&g.pose));
+        k.push(g.pre_offset.to_bits());
+    }
+    for b in w.bodies() {
+        if w.body_model(b) == Some(robot) {
+            continue;
+        }
+        match b {
+            BodyId::Object(i) => {
+                let o = &w.objects[i];
+                k.push(i as u64);
+                k.push(o.attached.map_or(0, |a| atom_bits(a.model)));
+            }
+            BodyId::Link(m, l) => {
+                k.push(((m as u64) << 32) | l as u64);
+            }
+        }
+        k.extend(pose(&w.body_pose(b)));
+        if let Some(g) = w.body_geometry(b) {
+            addresses.push(std::sync::Arc::as_ptr(g) as u64);
+            held.push(g.clone());
+        }
+    }
+    let seed = fnv(&k);
+    k.extend(addresses);
+    BlockingKey {
+        bits: k,
+        seed,
+        held,
+    }
+}
+
+/// [`blocking_key`]'s answer.
+pub struct BlockingKey {
+    /// The question as bits, the geometries' addresses last.
+    pub bits: Vec<u64>,
+    /// The seed of the search's generator: a digest of the bits without the
+    /// addresses.
+    pub seed: u64,
+    /// The geometries the addresses name.
+    pub held: Vec<std::sync::Arc<Geometry>>,
+}
+
+/// An atom's name as a number (FNV-1a of its text).
+fn atom_bits(a: Atom) -> u64 {
+    a.name().bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
+        (h ^ b as u64).wrapping_mul(0x0100_0000_01b3)
+    })
+}
+
+/// FNV-1a over 64-bit words.
+fn fnv(words: &[u64]) -> u64 {
+    words.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, &x| {
+        (h ^ x).wrapping_mul(0x0100_0000_01b3)
+    })
 }
 
 /// `blocking`: every reaching configuration of every arm and grasp (grasp
@@ -347,4 +484,45 @@ pub fn blockers(
     }
     out.sort();
     Some(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kinematics::chain::tests::kb_pr2;
+
+    #[test]
+    fn arm_poses_are_those_of_the_updated_model() {
+        let def = kb_pr2();
+        let base = Pose::new(
+            rapier3d::glamx::DVec3::new(0.3, -1.2, 0.0),
+            rapier3d::glamx::DQuat::from_rotation_z(0.7),
+        );
+        let mut md = Model::new(Atom::new("pr2"), def.clone(), base);
+        // A torso raised and the head turned, so the arm's parent is moved.
+        for (k, j) in def.joints.iter().enumerate() {
+            if j.limited() {
+                md.joints[k] = j.lower + 0.37 * (j.upper - j.lower);
+            }
+        }
+        md.update();
+        for side in ["r", "l"] {
+            let arm = Arm::new(
+                &def,
+                Atom::new(side),
+                "torso_lift_link",
+                &format!("{side}_gripper_tool_frame"),
+            )
+            .expect("arm");
+            let mut rng = Rng::seeded(3);
+            for _ in 0..20 {
+                let q = ik::random_configuration(&arm.chain, &mut rng);
+                let mut full = md.clone();
+                arm.chain.write(&mut full, &q);
+                let (links, poses) = arm_poses(&md, &arm, &q);
+                assert!(links.len() > 5);
+                assert_eq!(poses, full.links);
+            }
+        }
+    }
 }

@@ -132,15 +132,32 @@ impl ModelDef {
     /// joint values `q` (one per joint; fixed joints' entries are unused).
     pub fn forward_kinematics(&self, base: &Pose, q: &[f64]) -> Vec<Pose> {
         let mut out = vec![*base; self.links.len()];
+        self.forward_kinematics_of(&mut out, q, |_| true);
+        out
+    }
+
+    /// [`ModelDef::forward_kinematics`] for the links `moved` selects
+    /// only, into `poses` (every link's pose, those of the others kept as
+    /// they are): a subtree whose joints alone changed (an arm) costs its
+    /// own links, not the model's. `moved` must hold every descendant of a
+    /// link it holds, so that each link's parent is up to date before it.
+    pub fn forward_kinematics_of(
+        &self,
+        poses: &mut [Pose],
+        q: &[f64],
+        moved: impl Fn(usize) -> bool,
+    ) {
         for &j in &self.order {
             let jd = &self.joints[j];
+            if !moved(jd.child) {
+                continue;
+            }
             let v = match jd.mimic {
                 Some((src, mult, off)) => q.get(src).copied().unwrap_or(0.0) * mult + off,
                 None => q.get(j).copied().unwrap_or(0.0),
             };
-            out[jd.child] = out[jd.parent].compose(&jd.origin).compose(&jd.motion(v));
+            poses[jd.child] = poses[jd.parent].compose(&jd.origin).compose(&jd.motion(v));
         }
-        out
     }
 }
 
