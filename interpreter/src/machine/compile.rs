@@ -10,6 +10,7 @@
 //! (`call/1` compiles its goal into a temporary clause whose variables are the
 //! goal's own variables).
 
+use super::copy::{copy_atomic, push_block};
 use super::database::{Database, Predicate};
 use super::error::{Culprit, PResult, PrologError};
 use crate::term::{atoms, Atom, Cell, FlatTerm, Store};
@@ -228,15 +229,7 @@ impl<'a, S: Store> Compiler<'a, S> {
     fn leaf(&mut self, c: Cell) -> Cell {
         match c {
             Cell::Ref(v) => self.slot(v, c),
-            Cell::Big(i) => {
-                self.bigs.push(Arc::new(self.store.big(i).clone()));
-                Cell::Big(self.bigs.len() as u32 - 1)
-            }
-            Cell::Str(i) => {
-                self.strs.push(Arc::from(self.store.string(i)));
-                Cell::Str(self.strs.len() as u32 - 1)
-            }
-            other => other,
+            other => copy_atomic(self.store, other, &mut self.bigs, &mut self.strs),
         }
     }
 
@@ -250,27 +243,8 @@ impl<'a, S: Store> Compiler<'a, S> {
         while let Some((d, c)) = work.pop() {
             let c = self.store.deref(c);
             let out = match c {
-                Cell::Cmp(a) => {
-                    let (f, ar) = match self.store.cell(a) {
-                        Cell::Fun(f, ar) => (f, ar),
-                        _ => (atoms::EMPTY, 0),
-                    };
-                    let base = self.cells.len() as u32;
-                    self.cells.push(Cell::Fun(f, ar));
-                    self.cells
-                        .extend(std::iter::repeat_n(Cell::Atom(atoms::NIL), ar as usize));
-                    for k in (0..ar).rev() {
-                        work.push((base + 1 + k, self.store.cell(a + 1 + k)));
-                    }
-                    Cell::Cmp(base)
-                }
-                Cell::Lst(a) => {
-                    let base = self.cells.len() as u32;
-                    self.cells.push(Cell::Atom(atoms::NIL));
-                    self.cells.push(Cell::Atom(atoms::NIL));
-                    work.push((base + 1, self.store.cell(a + 1)));
-                    work.push((base, self.store.cell(a)));
-                    Cell::Lst(base)
+                Cell::Cmp(_) | Cell::Lst(_) => {
+                    push_block(self.store, c, &mut self.cells, &mut work)
                 }
                 other => self.leaf(other),
             };

@@ -7,6 +7,7 @@
 
 use super::heap::Heap;
 use crate::term::{atoms, Cell, FlatTerm, Store};
+use num_bigint::BigInt;
 use rustc_hash::FxHashMap;
 use std::sync::Arc;
 
@@ -57,42 +58,75 @@ pub fn flat_of_with_vars<S: Store>(store: &S, t: Cell) -> (FlatTerm, Vec<Cell>) 
                 });
                 Cell::Ref(n)
             }
-            Cell::Big(i) => {
-                out.bigs.push(Arc::new(store.big(i).clone()));
-                Cell::Big(out.bigs.len() as u32 - 1)
-            }
-            Cell::Str(i) => {
-                out.strs.push(Arc::from(store.string(i)));
-                Cell::Str(out.strs.len() as u32 - 1)
-            }
-            Cell::Lst(a) => {
-                let b = out.cells.len() as u32;
-                out.cells.push(Cell::Atom(atoms::NIL));
-                out.cells.push(Cell::Atom(atoms::NIL));
-                work.push((b + 1, store.cell(a + 1)));
-                work.push((b, store.cell(a)));
-                Cell::Lst(b)
-            }
-            Cell::Cmp(a) => {
-                let (f, n) = match store.cell(a) {
-                    Cell::Fun(f, n) => (f, n),
-                    _ => (atoms::EMPTY, 0),
-                };
-                let b = out.cells.len() as u32;
-                out.cells.push(Cell::Fun(f, n));
-                out.cells
-                    .extend(std::iter::repeat_n(Cell::Atom(atoms::NIL), n as usize));
-                for k in (0..n).rev() {
-                    work.push((b + 1 + k, store.cell(a + 1 + k)));
-                }
-                Cell::Cmp(b)
-            }
-            other => other,
+            Cell::Lst(_) | Cell::Cmp(_) => push_block(store, c, &mut out.cells, &mut work),
+            other => copy_atomic(store, other, &mut out.bigs, &mut out.strs),
         };
         out.cells[d as usize] = v;
     }
     out.nvars = var_cells.len() as u32;
     (out, var_cells)
+}
+
+/// One step of an iterative copy out of `store`: reserve the block of the
+/// compound or list cell `c` at the end of `cells`, push the copying of its
+/// arguments onto `work` as (destination, source cell), the first argument
+/// on top so that they are laid out in order, and return the cell that
+/// points at the new block. [`flat_of`] and the clause compiler's
+/// templates both lay compounds out this way; any other cell is returned
+/// as it is.
+pub(crate) fn push_block<S: Store>(
+    store: &S,
+    c: Cell,
+    cells: &mut Vec<Cell>,
+    work: &mut Vec<(u32, Cell)>,
+) -> Cell {
+    match c {
+        Cell::Lst(a) => {
+            let b = cells.len() as u32;
+            cells.push(Cell::Atom(atoms::NIL));
+            cells.push(Cell::Atom(atoms::NIL));
+            work.push((b + 1, store.cell(a + 1)));
+            work.push((b, store.cell(a)));
+            Cell::Lst(b)
+        }
+        Cell::Cmp(a) => {
+            let (f, n) = match store.cell(a) {
+                Cell::Fun(f, n) => (f, n),
+                _ => (atoms::EMPTY, 0),
+            };
+            let b = cells.len() as u32;
+            cells.push(Cell::Fun(f, n));
+            cells.extend(std::iter::repeat_n(Cell::Atom(atoms::NIL), n as usize));
+            for k in (0..n).rev() {
+                work.push((b + 1 + k, store.cell(a + 1 + k)));
+            }
+            Cell::Cmp(b)
+        }
+        other => other,
+    }
+}
+
+/// The cell of an atomic term `c` of `store` in a flat term whose side
+/// tables are `bigs` and `strs`: a big integer or a string is copied into
+/// them (their indices are the store's own otherwise); every other cell
+/// stands for itself.
+pub(crate) fn copy_atomic<S: Store>(
+    store: &S,
+    c: Cell,
+    bigs: &mut Vec<Arc<BigInt>>,
+    strs: &mut Vec<Arc<str>>,
+) -> Cell {
+    match c {
+        Cell::Big(i) => {
+            bigs.push(Arc::new(store.big(i).clone()));
+            Cell::Big(bigs.len() as u32 - 1)
+        }
+        Cell::Str(i) => {
+            strs.push(Arc::from(store.string(i)));
+            Cell::Str(strs.len() as u32 - 1)
+        }
+        other => other,
+    }
 }
 
 /// Put a flat term on the heap. `vars[n]` gives the heap cell for flat
