@@ -397,28 +397,61 @@ struct ClauseIter {
     next: usize,
 }
 
-/// The predicate and snapshot to walk, from the state or a fresh start.
+/// The predicate and snapshot that `retract/1` (`erase`) or `clause/2`
+/// walks: the state its previous answer left, or a fresh start at the first
+/// clause of `name/arity`; `None` when there is nothing to walk (no such
+/// predicate; for `retract/1`, a static one without clauses). A builtin is
+/// `permission_error(modify, static_procedure, _)` to `retract/1` and
+/// `permission_error(access, private_procedure, _)` to `clause/2`; a static
+/// user predicate may be read by `clause/2` but not retracted from.
 fn clause_iter(
+    m: &Machine,
     st: &mut State,
-    fresh: impl FnOnce() -> PResult<Option<ClauseIter>>,
+    name: Atom,
+    arity: u32,
+    erase: bool,
 ) -> PResult<Option<ClauseIter>> {
-    match st.take() {
-        Some(b) => Ok(b.downcast::<ClauseIter>().ok().map(|b| *b)),
-        None => fresh(),
+    if let Some(b) = st.take() {
+        return Ok(b.downcast::<ClauseIter>().ok().map(|b| *b));
     }
+    let Some(pred) = m.db.lookup(name, arity) else {
+        return Ok(None);
+    };
+    if pred.is_builtin() {
+        return Err(if erase {
+            modify_denied(name, arity)
+        } else {
+            access_denied(name, arity)
+        });
+    }
+    let snap = pred.clauses.load_full();
+    if erase && !pred.is_dynamic() {
+        if snap.is_empty() {
+            return Ok(None);
+        }
+        return Err(modify_denied(name, arity));
+    }
+    Ok(Some(ClauseIter {
+        pred,
+        snap,
+        next: 0,
+    }))
 }
 
-/// Try the candidate clauses from `it.next` on: unify `Head-Body` with each
-/// and, for `retract/1`, erase it. Leaves a state only when a later clause
-/// may still match.
+/// Try the candidate clauses of `name/arity` from where the last answer
+/// left off (see [`clause_iter`]): unify `Head-Body` with each and, for
+/// `retract/1`, erase it. Leaves a state only when a later clause may
+/// still match.
 fn walk_clauses(
     m: &mut Machine,
-    head: Cell,
-    body: Cell,
-    mut it: ClauseIter,
+    (head, body): (Cell, Cell),
+    (name, arity): (Atom, u32),
     erase: bool,
     st: &mut State,
 ) -> PResult<bool> {
+    let Some(mut it) = clause_iter(m, st, name, arity, erase)? else {
+        return Ok(false);
+    };
     let key = call_key(m, head);
     let target = m.heap.compound(atoms::MINUS, &[head, body]);
     // Retracted clauses may stay in a long list until it is compacted;
@@ -453,61 +486,19 @@ fn walk_clauses(
 /// `retract(Clause)`: ISO 8.9.3.
 fn retract1(m: &mut Machine, args: &[Cell], st: &mut State) -> PResult<bool> {
     let (head, body) = split_clause(m, args[0]);
-    let (name, arity) = callable_key(m, head)?;
-    let db = m.db.clone();
-    let it = clause_iter(st, || {
-        let Some(pred) = db.lookup(name, arity) else {
-            return Ok(None);
-        };
-        if pred.is_builtin() {
-            return Err(modify_denied(name, arity));
-        }
-        let snap = pred.clauses.load_full();
-        if !pred.is_dynamic() {
-            if snap.is_empty() {
-                return Ok(None);
-            }
-            return Err(modify_denied(name, arity));
-        }
-        Ok(Some(ClauseIter {
-            pred,
-            snap,
-            next: 0,
-        }))
-    })?;
-    match it {
-        Some(it) => walk_clauses(m, head, body, it, true, st),
-        None => Ok(false),
-    }
+    let key = callable_key(m, head)?;
+    walk_clauses(m, (head, body), key, true, st)
 }
 
 /// `clause(Head, Body)`: ISO 8.8.1.
 fn clause2(m: &mut Machine, args: &[Cell], st: &mut State) -> PResult<bool> {
     let head = strip_module(m, args[0]);
-    let (name, arity) = callable_key(m, head)?;
+    let key = callable_key(m, head)?;
     let body = m.deref(args[1]);
     if !matches!(body, Cell::Ref(_)) && !is_callable(body) {
         return Err(PrologError::type_err("callable", body));
     }
-    let db = m.db.clone();
-    let it = clause_iter(st, || {
-        let Some(pred) = db.lookup(name, arity) else {
-            return Ok(None);
-        };
-        if pred.is_builtin() {
-            return Err(access_denied(name, arity));
-        }
-        let snap = pred.clauses.load_full();
-        Ok(Some(ClauseIter {
-            pred,
-            snap,
-            next: 0,
-        }))
-    })?;
-    match it {
-        Some(it) => walk_clauses(m, head, body, it, false, st),
-        None => Ok(false),
-    }
+    walk_clauses(m, (head, body), key, false, st)
 }
 
 /// Are the arguments of `head` distinct unbound variables (so that every
