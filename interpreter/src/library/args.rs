@@ -92,6 +92,18 @@ pub fn int(m: &Machine, c: Cell) -> PResult<i64> {
     }
 }
 
+/// Two arguments, dereferenced, when both are bound; an instantiation error
+/// when either is a variable (the first check of `set_prolog_flag/2`,
+/// `set_stream/2`, `open/3,4` and of a predicate indicator's two halves,
+/// before each looks at the types).
+pub fn bound2(m: &Machine, a: Cell, b: Cell) -> PResult<(Cell, Cell)> {
+    let (a, b) = (m.deref(a), m.deref(b));
+    if matches!(a, Cell::Ref(_)) || matches!(b, Cell::Ref(_)) {
+        return Err(PrologError::Instantiation);
+    }
+    Ok((a, b))
+}
+
 /// `Some(text)` when the argument is bound (as [`text`]), `None` when it
 /// is a variable: for arguments that are either given or computed.
 pub fn opt_text(m: &Machine, c: Cell) -> PResult<Option<String>> {

@@ -20,6 +20,7 @@
 //! in SWI-Prolog, asserting to it or retracting from it is a permission
 //! error; asserting to a predicate without clauses makes it dynamic.
 
+use crate::library::args::bound2;
 use crate::machine::compile::{compile_clause, Clause, Key};
 use crate::machine::copy;
 use crate::machine::database::{
@@ -582,10 +583,7 @@ fn indicator(m: &Machine, pi: Cell) -> PResult<(Atom, u32)> {
     let Some((atoms::SLASH, 2, a)) = m.heap.functor_of(pi) else {
         return Err(PrologError::type_err("predicate_indicator", pi));
     };
-    let (n, ar) = (m.deref(m.heap.cell(a)), m.deref(m.heap.cell(a + 1)));
-    if matches!(n, Cell::Ref(_)) || matches!(ar, Cell::Ref(_)) {
-        return Err(PrologError::Instantiation);
-    }
+    let (n, ar) = bound2(m, m.heap.cell(a), m.heap.cell(a + 1))?;
     let Cell::Atom(n) = n else {
         return Err(PrologError::type_err("atom", n));
     };

@@ -20,6 +20,7 @@
 //! parks the cells a native still needs in the argument registers, which the
 //! nested query saves and the collector updates.
 
+use crate::library::args::bound2;
 use crate::library::format::{format_with, FormatError, FormatNumber};
 use crate::library::messages;
 use crate::library::streams::{Redirect, Sink, Source, Stream, Streams, USER_INPUT, USER_OUTPUT};
@@ -480,12 +481,8 @@ fn open_options(m: &mut Machine, l: Cell) -> PResult<OpenOpts> {
 }
 
 fn open_impl(m: &mut Machine, src: Cell, mode: Cell, s: Cell, opts: Cell) -> PResult<bool> {
-    let src = m.deref(src);
-    let mode = m.deref(mode);
+    let (src, mode) = bound2(m, src, mode)?;
     let s = m.deref(s);
-    if matches!(src, Cell::Ref(_)) || matches!(mode, Cell::Ref(_)) {
-        return Err(PrologError::Instantiation);
-    }
     let mode_atom = match mode {
         Cell::Atom(a) => a,
         _ => return Err(PrologError::type_err("atom", mode)),
@@ -823,11 +820,7 @@ fn properties_of(m: &mut Machine, i: usize) -> Vec<(&'static str, Cell)> {
 }
 
 fn set_stream(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
-    let s = m.deref(args[0]);
-    let p = m.deref(args[1]);
-    if matches!(s, Cell::Ref(_)) || matches!(p, Cell::Ref(_)) {
-        return Err(PrologError::Instantiation);
-    }
+    let (s, p) = bound2(m, args[0], args[1])?;
     let i = resolve(m, s)?;
     let Some((name, v)) = option1(m, p) else {
         return Err(PrologError::domain_err("stream_attribute", p));

@@ -19,7 +19,7 @@
 //!
 //! [`Flags`]: crate::machine::database::Flags
 
-use crate::library::args::{int as int_arg, list_items, text as text_of};
+use crate::library::args::{bound2, int as int_arg, list_items, text as text_of};
 use crate::library::database::answers;
 use crate::machine::copy;
 use crate::machine::database::{
@@ -319,16 +319,20 @@ fn ground(m: &Machine, c: Cell) -> bool {
     true
 }
 
-/// `set_prolog_flag(Flag, Value)`: ISO 8.17.1.
-fn set_prolog_flag(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
-    let f = m.deref(args[0]);
-    let v = m.deref(args[1]);
-    if matches!(f, Cell::Ref(_)) || matches!(v, Cell::Ref(_)) {
-        return Err(PrologError::Instantiation);
-    }
+/// The flag and the value of `set_prolog_flag/2` and `create_prolog_flag/3`
+/// (dereferenced) and the flag's name: both bound (ISO 8.17.1.3 a, b), the
+/// flag an atom (c).
+fn flag_args(m: &Machine, args: &[Cell]) -> PResult<(Cell, Atom, Cell)> {
+    let (f, v) = bound2(m, args[0], args[1])?;
     let Cell::Atom(name) = f else {
         return Err(PrologError::type_err("atom", f));
     };
+    Ok((f, name, v))
+}
+
+/// `set_prolog_flag(Flag, Value)`: ISO 8.17.1.
+fn set_prolog_flag(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
+    let (f, name, v) = flag_args(m, args)?;
     let user_flag = {
         let fl = m.db.flags.read().unwrap_or_else(|e| e.into_inner());
         fl.other.contains_key(&name)
@@ -395,14 +399,7 @@ fn set_prolog_flag(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
 /// `create_prolog_flag(Flag, Value, Options)` (SWI-Prolog): define a new
 /// flag (options are accepted and ignored), or set an existing one.
 fn create_prolog_flag(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
-    let f = m.deref(args[0]);
-    let v = m.deref(args[1]);
-    if matches!(f, Cell::Ref(_)) || matches!(v, Cell::Ref(_)) {
-        return Err(PrologError::Instantiation);
-    }
-    let Cell::Atom(name) = f else {
-        return Err(PrologError::type_err("atom", f));
-    };
+    let (_, name, v) = flag_args(m, args)?;
     if flag_kind(name.name()).is_some() {
         return set_prolog_flag(m, args);
     }
