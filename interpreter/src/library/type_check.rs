@@ -350,15 +350,8 @@ fn all_items(h: &Heap, l: Cell, ok: fn(Cell) -> bool) -> bool {
 
 /// Arithmetic comparison of two numbers (`=:=` semantics: `1 =:= 1.0`).
 fn num_cmp(h: &Heap, a: Cell, b: Cell) -> Option<std::cmp::Ordering> {
-    use crate::machine::unify::cmp_float_int;
-    use num_bigint::BigInt;
-    let big = |c: Cell| -> Option<BigInt> {
-        match c {
-            Cell::Int(i) => Some(BigInt::from(i)),
-            Cell::Big(i) => Some(h.big(i).clone()),
-            _ => None,
-        }
-    };
+    use crate::machine::unify::{cmp_float_int, integer_value};
+    let big = |c: Cell| integer_value(h, c);
     match (a, b) {
         (Cell::Flt(x), Cell::Flt(y)) => x.partial_cmp(&y),
         (Cell::Flt(x), _) => {

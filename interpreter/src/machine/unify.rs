@@ -21,28 +21,8 @@ impl Machine {
     /// Unify two heap terms, binding (and trailing) variables.
     pub fn unify(&mut self, a: Cell, b: Cell) -> bool {
         // Fast path: a variable or two atomic cells need no stack.
-        let a = self.heap.deref(a);
-        let b = self.heap.deref(b);
-        match (a, b) {
-            (Cell::Ref(x), Cell::Ref(y)) => {
-                if x < y {
-                    self.bind(y, a)
-                } else if y < x {
-                    self.bind(x, b)
-                }
-                return true;
-            }
-            (Cell::Ref(x), _) => {
-                self.bind(x, b);
-                return true;
-            }
-            (_, Cell::Ref(y)) => {
-                self.bind(y, a);
-                return true;
-            }
-            (Cell::Atom(x), Cell::Atom(y)) => return x == y,
-            (Cell::Int(x), Cell::Int(y)) => return x == y,
-            _ => {}
+        if let Some(r) = self.unify_leaf(a, b) {
+            return r;
         }
         let mut stack = std::mem::take(&mut self.ustack);
         stack.clear();
@@ -301,14 +281,23 @@ impl Machine {
                         return false;
                     }
                 }
-                Cell::Cmp(i) => {
+                _ => {
                     let h = self.heap.deref(h);
-                    match h {
-                        Cell::Ref(a) => {
-                            let s = self.build(cl, t, None);
-                            self.bind(a, s);
-                        }
-                        Cell::Cmp(j) => {
+                    if let Cell::Ref(a) = h {
+                        // An unbound heap cell takes the template's term:
+                        // built when it needs the clause's cells or side
+                        // tables, the constant itself otherwise.
+                        let s = match t {
+                            Cell::Cmp(_) | Cell::Lst(_) | Cell::Big(_) | Cell::Str(_) => {
+                                self.build(cl, t, None)
+                            }
+                            _ => t,
+                        };
+                        self.bind(a, s);
+                        continue;
+                    }
+                    match (t, h) {
+                        (Cell::Cmp(i), Cell::Cmp(j)) => {
                             let f = cl.cells[i as usize];
                             if self.heap.cells[j as usize] != f {
                                 return false;
@@ -321,63 +310,27 @@ impl Machine {
                                 stack.push((cl.cells[(i + k) as usize], Cell::Ref(j + k)));
                             }
                         }
-                        _ => return false,
-                    }
-                }
-                Cell::Lst(i) => {
-                    let h = self.heap.deref(h);
-                    match h {
-                        Cell::Ref(a) => {
-                            let s = self.build(cl, t, None);
-                            self.bind(a, s);
-                        }
-                        Cell::Lst(j) => {
+                        (Cell::Lst(i), Cell::Lst(j)) => {
                             stack.push((cl.cells[i as usize + 1], Cell::Ref(j + 1)));
                             stack.push((cl.cells[i as usize], Cell::Ref(j)));
                         }
-                        _ => return false,
-                    }
-                }
-                Cell::Big(i) => {
-                    let h = self.heap.deref(h);
-                    match h {
-                        Cell::Ref(a) => {
-                            let s = self.build(cl, t, None);
-                            self.bind(a, s);
-                        }
-                        Cell::Big(j) => {
+                        (Cell::Big(i), Cell::Big(j)) => {
                             if *cl.bigs[i as usize] != *self.heap.bigs[j as usize] {
                                 return false;
                             }
                         }
-                        _ => return false,
-                    }
-                }
-                Cell::Str(i) => {
-                    let h = self.heap.deref(h);
-                    match h {
-                        Cell::Ref(a) => {
-                            let s = self.build(cl, t, None);
-                            self.bind(a, s);
-                        }
-                        Cell::Str(j) => {
+                        (Cell::Str(i), Cell::Str(j)) => {
                             if *cl.strs[i as usize] != *self.heap.strs[j as usize] {
                                 return false;
                             }
                         }
-                        _ => return false,
-                    }
-                }
-                _ => {
-                    let h = self.heap.deref(h);
-                    match h {
-                        Cell::Ref(a) => self.bind(a, t),
-                        Cell::Flt(x) => {
-                            if let Cell::Flt(y) = t {
-                                if x.to_bits() != y.to_bits() && x != y {
-                                    return false;
-                                }
-                            } else {
+                        (Cell::Cmp(_) | Cell::Lst(_) | Cell::Big(_) | Cell::Str(_), _) => {
+                            return false
+                        }
+                        // Floats match by bits (a NaN itself) or by value,
+                        // as `unify` compares them.
+                        (Cell::Flt(y), Cell::Flt(x)) => {
+                            if x.to_bits() != y.to_bits() && x != y {
                                 return false;
                             }
                         }
@@ -417,17 +370,21 @@ fn type_rank(c: Cell) -> u8 {
     }
 }
 
+/// The value of an integer cell (small or big) of `s`, for the comparisons
+/// that meet a float or a big integer; `None` for any other cell.
+pub fn integer_value<S: Store>(s: &S, c: Cell) -> Option<BigInt> {
+    match c {
+        Cell::Int(i) => Some(BigInt::from(i)),
+        Cell::Big(i) => Some(s.big(i).clone()),
+        _ => None,
+    }
+}
+
 /// Compare two numbers by value; equal int and float order the float first
 /// (SWI-Prolog's standard order).
 pub fn compare_numbers<S: Store>(s: &S, a: Cell, b: Cell) -> Ordering {
     use num_traits::ToPrimitive;
-    let big = |c: Cell| -> Option<BigInt> {
-        match c {
-            Cell::Int(i) => Some(BigInt::from(i)),
-            Cell::Big(i) => Some(s.big(i).clone()),
-            _ => None,
-        }
-    };
+    let big = |c: Cell| integer_value(s, c);
     match (a, b) {
         (Cell::Int(x), Cell::Int(y)) => x.cmp(&y),
         (Cell::Flt(x), Cell::Flt(y)) => match x.partial_cmp(&y) {
