@@ -113,6 +113,24 @@ pub fn opt_text(m: &Machine, c: Cell) -> PResult<Option<String>> {
     }
 }
 
+/// The character of a text of exactly one character, if `s` is one.
+pub fn only_char(s: &str) -> Option<char> {
+    let mut it = s.chars();
+    match (it.next(), it.next()) {
+        (Some(ch), None) => Some(ch),
+        _ => None,
+    }
+}
+
+/// The character of a one-character atom (ISO's "char", 7.1.4.1), if `c`
+/// is one; `[]` is two characters.
+pub fn single_char(c: Cell) -> Option<char> {
+    match c {
+        Cell::Atom(a) => only_char(a.name()),
+        _ => None,
+    }
+}
+
 /// The atom named `s`, as a cell.
 pub fn atom(s: &str) -> Cell {
     Cell::Atom(crate::term::Atom::new(s))

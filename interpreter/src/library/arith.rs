@@ -25,6 +25,7 @@
 //! `log2/1`, `log/2`, `cot/1`, `acot/1`, `max_tagged_integer`, `realtime`
 //! and a few more are provided although 9.0.4 lacks them.
 
+use crate::library::args::{only_char, single_char};
 use crate::machine::error::{Culprit, PResult, PrologError};
 use crate::machine::heap::Heap;
 use crate::term::{atoms, Atom, Cell, FlatTerm, Store};
@@ -771,10 +772,9 @@ fn run(
 /// character (SWI: `X is "a" + 0` gives 97), else SWI's
 /// `type_error([], S)` ("\"x\" must hold one character").
 fn string_code(s: &str, c: Cell) -> PResult<Num> {
-    let mut it = s.chars();
-    match (it.next(), it.next()) {
-        (Some(ch), None) => Ok(Int(ch as i64)),
-        _ => Err(PrologError::Type(atoms::NIL, Culprit::Cell(c))),
+    match only_char(s) {
+        Some(ch) => Ok(Int(ch as i64)),
+        None => Err(PrologError::Type(atoms::NIL, Culprit::Cell(c))),
     }
 }
 
@@ -786,14 +786,10 @@ fn list_code(heap: &Heap, c: Cell, a: u32) -> PResult<Num> {
     let code = match head {
         Cell::Ref(_) => return Err(PrologError::Instantiation),
         Cell::Int(i) if (0..=0x10FFFF).contains(&i) => i,
-        Cell::Atom(at) => {
-            let mut it = at.name().chars();
-            match (it.next(), it.next()) {
-                (Some(ch), None) => ch as i64,
-                _ => return Err(PrologError::type_err("character", head)),
-            }
-        }
-        _ => return Err(PrologError::type_err("character", head)),
+        _ => match single_char(head) {
+            Some(ch) => ch as i64,
+            None => return Err(PrologError::type_err("character", head)),
+        },
     };
     match heap.deref(heap.cell(a + 1)) {
         Cell::Atom(atoms::NIL) => Ok(Int(code)),

@@ -25,6 +25,7 @@
 //! candidate), never heap cells, and which look one answer ahead so that the
 //! last answer leaves no choicepoint.
 
+use crate::library::args::{only_char, single_char};
 use crate::machine::copy;
 use crate::machine::database::{
     Builtin,
@@ -127,20 +128,6 @@ fn code_char(e: Cell) -> PResult<char> {
             .ok_or_else(|| PrologError::representation_err("character_code")),
         Cell::Big(_) => Err(PrologError::representation_err("character_code")),
         _ => Err(PrologError::type_err("character_code", e)),
-    }
-}
-
-/// The character of a one-character atom, if `c` is one.
-fn single_char(c: Cell) -> Option<char> {
-    match c {
-        Cell::Atom(a) => {
-            let mut it = a.name().chars();
-            match (it.next(), it.next()) {
-                (Some(ch), None) => Some(ch),
-                _ => None,
-            }
-        }
-        _ => None,
     }
 }
 
@@ -1580,17 +1567,14 @@ fn ct_char(m: &Machine, c: Cell) -> PResult<Option<i64>> {
             Err(PrologError::type_err("character", c))
         }
         Cell::Big(_) => Err(PrologError::domain_err("character", c)),
-        Cell::Str(i) => {
-            let mut it = m.heap.string(i).chars();
-            match (it.next(), it.next()) {
-                (Some(ch), None) => Ok(Some(i64::from(u32::from(ch)))),
-                _ => Err(PrologError::type_err("character", c)),
-            }
+        _ => {
+            let ch = match c {
+                Cell::Str(i) => only_char(m.heap.string(i)),
+                _ => single_char(c),
+            };
+            ch.map(|ch| Some(i64::from(u32::from(ch))))
+                .ok_or_else(|| PrologError::type_err("character", c))
         }
-        _ => match single_char(c) {
-            Some(ch) => Ok(Some(i64::from(u32::from(ch)))),
-            None => Err(PrologError::type_err("character", c)),
-        },
     }
 }
 

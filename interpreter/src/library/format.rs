@@ -10,6 +10,7 @@
 //! the way SWI does (evenly, the remainder from the middle out), so that
 //! tables line up byte for byte with SWI's output.
 
+use crate::library::args::single_char;
 use crate::reader::OpTable;
 use crate::term::write::{format_float, write_term, WriteOptions};
 use crate::term::{atoms, Cell, Store};
@@ -399,14 +400,7 @@ impl<S: Store> State<'_, '_, '_, '_, S> {
                 Cell::Lst(at) => {
                     let ch = match self.store.deref(self.store.cell(at)) {
                         Cell::Int(code) => u32::try_from(code).ok().and_then(char::from_u32),
-                        Cell::Atom(a) => {
-                            let mut cs = a.name().chars();
-                            match (cs.next(), cs.next()) {
-                                (Some(ch), None) => Some(ch),
-                                _ => None,
-                            }
-                        }
-                        _ => None,
+                        e => single_char(e),
                     };
                     match ch {
                         Some(ch) => s.push(ch),

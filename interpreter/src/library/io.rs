@@ -20,7 +20,7 @@
 //! parks the cells a native still needs in the argument registers, which the
 //! nested query saves and the collector updates.
 
-use crate::library::args::bound2;
+use crate::library::args::{bound2, single_char};
 use crate::library::format::{format_with, FormatError, FormatNumber};
 use crate::library::messages;
 use crate::library::streams::{Redirect, Sink, Source, Stream, Streams, USER_INPUT, USER_OUTPUT};
@@ -214,18 +214,6 @@ fn any_text(m: &Machine, c: Cell) -> Option<String> {
         }
     }
     Some(s)
-}
-
-/// The character of a one-character atom.
-fn char_of(c: Cell) -> Option<char> {
-    if let Cell::Atom(a) = c {
-        let mut cs = a.name().chars();
-        let ch = cs.next()?;
-        if cs.next().is_none() {
-            return Some(ch);
-        }
-    }
-    None
 }
 
 /// The one-character atom of `ch` (ASCII ones cached: `get_char/2` in a
@@ -918,7 +906,7 @@ fn check_in_unit(m: &Machine, x: Cell, unit: Unit) -> PResult<()> {
     }
     match unit {
         Unit::Char => {
-            if char_of(x).is_some() || x == Cell::Atom(atoms::END_OF_FILE) {
+            if single_char(x).is_some() || x == Cell::Atom(atoms::END_OF_FILE) {
                 Ok(())
             } else {
                 Err(PrologError::type_err("in_character", x))
@@ -1036,7 +1024,7 @@ fn put_impl(m: &mut Machine, s: Option<Cell>, x: Cell, unit: Unit) -> PResult<bo
         return Err(PrologError::Instantiation);
     }
     let text: Option<char> = match unit {
-        Unit::Char => Some(char_of(x).ok_or_else(|| PrologError::type_err("character", x))?),
+        Unit::Char => Some(single_char(x).ok_or_else(|| PrologError::type_err("character", x))?),
         Unit::Code => match x {
             Cell::Int(n) => Some(
                 u32::try_from(n)
@@ -2447,7 +2435,7 @@ fn telling(m: &mut Machine, a: &[Cell]) -> PResult<bool> {
 fn conv_char(m: &Machine, c: Cell) -> PResult<Option<char>> {
     match m.deref(c) {
         Cell::Ref(_) => Ok(None),
-        x => char_of(x)
+        x => single_char(x)
             .map(Some)
             .ok_or_else(|| PrologError::type_err("character", x)),
     }
@@ -2579,6 +2567,6 @@ mod tests {
     fn char_atoms_are_the_interned_atoms() {
         assert_eq!(char_atom('a'), Cell::Atom(Atom::new("a")));
         assert_eq!(char_atom('é'), Cell::Atom(Atom::new("é")));
-        assert_eq!(char_of(char_atom('\n')), Some('\n'));
+        assert_eq!(single_char(char_atom('\n')), Some('\n'));
     }
 }
