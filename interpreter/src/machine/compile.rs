@@ -379,15 +379,22 @@ impl<'a, S: Store> Compiler<'a, S> {
                 };
                 let l_else = self.new_label();
                 let l_end = self.new_label();
+                // An if-then-else first keeps the choicepoint height in a
+                // hidden variable: the condition's success cuts back to it,
+                // the alternative included (`*->` soft-cuts it instead).
+                let ite = ite.map(|(soft, c, t)| (soft, c, t, self.hidden_var()));
+                if let Some((.., v)) = ite {
+                    self.body.push(Instr::MarkCp(v));
+                }
+                // Both forms: the alternative runs the else branch, the
+                // first branch jumps over it (tasks run last pushed first).
+                self.body.push(Instr::Alt(l_else));
+                tasks.push(Task::Label(l_end));
+                tasks.push(Task::Goal(rhs, cut));
+                tasks.push(Task::Label(l_else));
+                tasks.push(Task::Emit(Instr::Jump(l_end)));
                 match ite {
-                    Some((soft, c, t)) => {
-                        let v = self.hidden_var();
-                        self.body.push(Instr::MarkCp(v));
-                        self.body.push(Instr::Alt(l_else));
-                        tasks.push(Task::Label(l_end));
-                        tasks.push(Task::Goal(rhs, cut));
-                        tasks.push(Task::Label(l_else));
-                        tasks.push(Task::Emit(Instr::Jump(l_end)));
+                    Some((soft, c, t, v)) => {
                         tasks.push(Task::Goal(t, cut));
                         tasks.push(Task::Emit(if soft {
                             Instr::SoftCut(v)
@@ -396,14 +403,7 @@ impl<'a, S: Store> Compiler<'a, S> {
                         }));
                         tasks.push(Task::Goal(c, CutTarget::Var(v, 1)));
                     }
-                    None => {
-                        self.body.push(Instr::Alt(l_else));
-                        tasks.push(Task::Label(l_end));
-                        tasks.push(Task::Goal(rhs, cut));
-                        tasks.push(Task::Label(l_else));
-                        tasks.push(Task::Emit(Instr::Jump(l_end)));
-                        tasks.push(Task::Goal(lhs, cut));
-                    }
+                    None => tasks.push(Task::Goal(lhs, cut)),
                 }
             }
             ("->", 2) | ("*->", 2) => {
