@@ -76,6 +76,8 @@ fn is(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     Ok(m.unify(args[0], v))
 }
 
+/// The six arithmetic comparisons (ISO 8.7), each an entry of the table
+/// below that names its operator.
 fn compare(m: &mut Machine, args: &[Cell], op: CmpOp) -> PResult<bool> {
     if let (Some(x), Some(y)) = (fast_eval(m, args[0]), fast_eval(m, args[1])) {
         return Ok(match op {
@@ -93,25 +95,6 @@ fn compare(m: &mut Machine, args: &[Cell], op: CmpOp) -> PResult<bool> {
     r
 }
 
-fn lt(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
-    compare(m, args, CmpOp::Lt)
-}
-fn gt(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
-    compare(m, args, CmpOp::Gt)
-}
-fn le(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
-    compare(m, args, CmpOp::Le)
-}
-fn ge(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
-    compare(m, args, CmpOp::Ge)
-}
-fn eq(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
-    compare(m, args, CmpOp::Eq)
-}
-fn ne(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
-    compare(m, args, CmpOp::Ne)
-}
-
 /// This file's table.
 pub const ARITH: &[Builtin] = &[
     builtin!(
@@ -125,7 +108,7 @@ pub const ARITH: &[Builtin] = &[
     builtin!(
         "<",
         2,
-        Det(lt),
+        Det(|m, a| compare(m, a, CmpOp::Lt)),
         "+evaluable, +evaluable",
         "Arithmetic less than.",
         true
@@ -133,7 +116,7 @@ pub const ARITH: &[Builtin] = &[
     builtin!(
         ">",
         2,
-        Det(gt),
+        Det(|m, a| compare(m, a, CmpOp::Gt)),
         "+evaluable, +evaluable",
         "Arithmetic greater than.",
         true
@@ -141,7 +124,7 @@ pub const ARITH: &[Builtin] = &[
     builtin!(
         "=<",
         2,
-        Det(le),
+        Det(|m, a| compare(m, a, CmpOp::Le)),
         "+evaluable, +evaluable",
         "Arithmetic less than or equal.",
         true
@@ -149,7 +132,7 @@ pub const ARITH: &[Builtin] = &[
     builtin!(
         ">=",
         2,
-        Det(ge),
+        Det(|m, a| compare(m, a, CmpOp::Ge)),
         "+evaluable, +evaluable",
         "Arithmetic greater than or equal.",
         true
@@ -157,7 +140,7 @@ pub const ARITH: &[Builtin] = &[
     builtin!(
         "=:=",
         2,
-        Det(eq),
+        Det(|m, a| compare(m, a, CmpOp::Eq)),
         "+evaluable, +evaluable",
         "Arithmetic equality.",
         true
@@ -165,7 +148,7 @@ pub const ARITH: &[Builtin] = &[
     builtin!(
         "=\\=",
         2,
-        Det(ne),
+        Det(|m, a| compare(m, a, CmpOp::Ne)),
         "+evaluable, +evaluable",
         "Arithmetic inequality.",
         true
