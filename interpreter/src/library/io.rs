@@ -298,6 +298,36 @@ fn unfit(s: &Stream, output: bool, unit: Unit) -> Option<&'static str> {
     }
 }
 
+/// The checks of ISO 8.13.1.3 and 8.14.2.3 on stream `i` for an operation
+/// on `unit`s in one direction: `existence_error(stream, S)` once it is
+/// closed, `permission_error(output, stream, S)` (or `input`) when it goes
+/// the other way, `binary_stream` or `text_stream` when it holds the other
+/// kind of data. `arg` is the stream argument as given, the culprit (`None`:
+/// the current stream).
+fn check_fit(
+    m: &mut Machine,
+    i: usize,
+    arg: Option<Cell>,
+    output: bool,
+    unit: Unit,
+) -> PResult<()> {
+    let why = match st(m).get(i) {
+        None => {
+            let c = culprit(m, arg, i);
+            return Err(PrologError::existence_err("stream", c));
+        }
+        Some(s) => unfit(s, output, unit),
+    };
+    match why {
+        None => Ok(()),
+        Some(w) => {
+            let c = culprit(m, arg, i);
+            let action = if output { "output" } else { "input" };
+            Err(PrologError::permission_err(action, w, c))
+        }
+    }
+}
+
 /// An output stream for an operation on `unit`s (`None`: the current
 /// output), with the direction and type checks of ISO 8.14.2.3.
 fn output_stream(m: &mut Machine, arg: Option<Cell>, unit: Unit) -> PResult<usize> {
@@ -310,21 +340,8 @@ fn output_stream(m: &mut Machine, arg: Option<Cell>, unit: Unit) -> PResult<usiz
         },
         None => st(m).cur_output(),
     };
-    let why = match st(m).get(i) {
-        None => Some(""),
-        Some(s) => unfit(s, true, unit),
-    };
-    match why {
-        None => Ok(i),
-        Some("") => {
-            let c = culprit(m, arg, i);
-            Err(PrologError::existence_err("stream", c))
-        }
-        Some(w) => {
-            let c = culprit(m, arg, i);
-            Err(PrologError::permission_err("output", w, c))
-        }
-    }
+    check_fit(m, i, arg, true, unit)?;
+    Ok(i)
 }
 
 /// An input stream for an operation on `unit`s (`None`: the current
@@ -336,21 +353,8 @@ fn input_stream(m: &mut Machine, arg: Option<Cell>, unit: Unit) -> PResult<(usiz
         Some(c) => resolve(m, c)?,
         None => st(m).cur_input(),
     };
-    let why = match st(m).get(i) {
-        None => Some(""),
-        Some(s) => unfit(s, false, unit),
-    };
-    match why {
-        None => Ok((i, arg)),
-        Some("") => {
-            let c = culprit(m, arg, i);
-            Err(PrologError::existence_err("stream", c))
-        }
-        Some(w) => {
-            let c = culprit(m, arg, i);
-            Err(PrologError::permission_err("input", w, c))
-        }
-    }
+    check_fit(m, i, arg, false, unit)?;
+    Ok((i, arg))
 }
 
 /// Before reading from a stream: ISO 7.10.2.9's `eof_action` for a stream
@@ -927,6 +931,24 @@ fn check_in_unit(m: &Machine, x: Cell, unit: Unit) -> PResult<()> {
     }
 }
 
+/// Natives that come in two forms, on the current stream (`name/N`) and on
+/// a stream given first (`name/N+1`, the same arguments after it): both one
+/// call of a function that takes the stream argument as an `Option` (`None`:
+/// the current one), the argument, and what the row adds (the unit, the
+/// write options, ...).
+macro_rules! stream_forms {
+    ($($one:ident, $two:ident => $imp:ident($($how:expr),+);)+) => {
+        $(
+            fn $one(m: &mut Machine, a: &[Cell]) -> PResult<bool> {
+                $imp(m, None, a[0], $($how),+)
+            }
+            fn $two(m: &mut Machine, a: &[Cell]) -> PResult<bool> {
+                $imp(m, Some(a[0]), a[1], $($how),+)
+            }
+        )+
+    };
+}
+
 /// `get_char/1,2`, `get_code/1,2`, `get_byte/1,2` and the `peek_` forms.
 fn get_impl(m: &mut Machine, s: Option<Cell>, x: Cell, unit: Unit, peek: bool) -> PResult<bool> {
     if let Some(s) = s {
@@ -975,43 +997,6 @@ fn get_impl(m: &mut Machine, s: Option<Cell>, x: Cell, unit: Unit, peek: bool) -
     }
 }
 
-fn get_char1(m: &mut Machine, a: &[Cell]) -> PResult<bool> {
-    get_impl(m, None, a[0], Unit::Char, false)
-}
-fn get_char2(m: &mut Machine, a: &[Cell]) -> PResult<bool> {
-    get_impl(m, Some(a[0]), a[1], Unit::Char, false)
-}
-fn get_code1(m: &mut Machine, a: &[Cell]) -> PResult<bool> {
-    get_impl(m, None, a[0], Unit::Code, false)
-}
-fn get_code2(m: &mut Machine, a: &[Cell]) -> PResult<bool> {
-    get_impl(m, Some(a[0]), a[1], Unit::Code, false)
-}
-fn get_byte1(m: &mut Machine, a: &[Cell]) -> PResult<bool> {
-    get_impl(m, None, a[0], Unit::Byte, false)
-}
-fn get_byte2(m: &mut Machine, a: &[Cell]) -> PResult<bool> {
-    get_impl(m, Some(a[0]), a[1], Unit::Byte, false)
-}
-fn peek_char1(m: &mut Machine, a: &[Cell]) -> PResult<bool> {
-    get_impl(m, None, a[0], Unit::Char, true)
-}
-fn peek_char2(m: &mut Machine, a: &[Cell]) -> PResult<bool> {
-    get_impl(m, Some(a[0]), a[1], Unit::Char, true)
-}
-fn peek_code1(m: &mut Machine, a: &[Cell]) -> PResult<bool> {
-    get_impl(m, None, a[0], Unit::Code, true)
-}
-fn peek_code2(m: &mut Machine, a: &[Cell]) -> PResult<bool> {
-    get_impl(m, Some(a[0]), a[1], Unit::Code, true)
-}
-fn peek_byte1(m: &mut Machine, a: &[Cell]) -> PResult<bool> {
-    get_impl(m, None, a[0], Unit::Byte, true)
-}
-fn peek_byte2(m: &mut Machine, a: &[Cell]) -> PResult<bool> {
-    get_impl(m, Some(a[0]), a[1], Unit::Byte, true)
-}
-
 /// `put_char/1,2`, `put_code/1,2`, `put_byte/1,2` (ISO 8.12.3, 8.13.3).
 fn put_impl(m: &mut Machine, s: Option<Cell>, x: Cell, unit: Unit) -> PResult<bool> {
     if let Some(s) = s {
@@ -1055,23 +1040,16 @@ fn put_impl(m: &mut Machine, s: Option<Cell>, x: Cell, unit: Unit) -> PResult<bo
     Ok(true)
 }
 
-fn put_char1(m: &mut Machine, a: &[Cell]) -> PResult<bool> {
-    put_impl(m, None, a[0], Unit::Char)
-}
-fn put_char2(m: &mut Machine, a: &[Cell]) -> PResult<bool> {
-    put_impl(m, Some(a[0]), a[1], Unit::Char)
-}
-fn put_code1(m: &mut Machine, a: &[Cell]) -> PResult<bool> {
-    put_impl(m, None, a[0], Unit::Code)
-}
-fn put_code2(m: &mut Machine, a: &[Cell]) -> PResult<bool> {
-    put_impl(m, Some(a[0]), a[1], Unit::Code)
-}
-fn put_byte1(m: &mut Machine, a: &[Cell]) -> PResult<bool> {
-    put_impl(m, None, a[0], Unit::Byte)
-}
-fn put_byte2(m: &mut Machine, a: &[Cell]) -> PResult<bool> {
-    put_impl(m, Some(a[0]), a[1], Unit::Byte)
+stream_forms! {
+    get_char1, get_char2 => get_impl(Unit::Char, false);
+    get_code1, get_code2 => get_impl(Unit::Code, false);
+    get_byte1, get_byte2 => get_impl(Unit::Byte, false);
+    peek_char1, peek_char2 => get_impl(Unit::Char, true);
+    peek_code1, peek_code2 => get_impl(Unit::Code, true);
+    peek_byte1, peek_byte2 => get_impl(Unit::Byte, true);
+    put_char1, put_char2 => put_impl(Unit::Char);
+    put_code1, put_code2 => put_impl(Unit::Code);
+    put_byte1, put_byte2 => put_impl(Unit::Byte);
 }
 
 fn nl0(m: &mut Machine, _a: &[Cell]) -> PResult<bool> {
@@ -1342,49 +1320,16 @@ fn stream_arg(m: &Machine, s: Cell) -> PResult<Cell> {
     }
 }
 
-fn write1(m: &mut Machine, a: &[Cell]) -> PResult<bool> {
-    write_impl(m, None, a[0], WOpts::write())
+// The stream of a `/2` form is checked first (an instantiation error
+// before anything else), by `output_stream` in `write_impl`.
+stream_forms! {
+    write1, write2 => write_impl(WOpts::write());
+    writeln1, writeln2 => write_impl(WOpts { nl: true, ..WOpts::write() });
+    writeq1, writeq2 => write_impl(WOpts::writeq());
+    print1, print2 => write_impl(WOpts::print());
+    write_canonical1, write_canonical2 => write_impl(WOpts::canonical());
 }
-fn write2(m: &mut Machine, a: &[Cell]) -> PResult<bool> {
-    let s = stream_arg(m, a[0])?;
-    write_impl(m, Some(s), a[1], WOpts::write())
-}
-fn writeln1(m: &mut Machine, a: &[Cell]) -> PResult<bool> {
-    let o = WOpts {
-        nl: true,
-        ..WOpts::write()
-    };
-    write_impl(m, None, a[0], o)
-}
-fn writeln2(m: &mut Machine, a: &[Cell]) -> PResult<bool> {
-    let s = stream_arg(m, a[0])?;
-    let o = WOpts {
-        nl: true,
-        ..WOpts::write()
-    };
-    write_impl(m, Some(s), a[1], o)
-}
-fn writeq1(m: &mut Machine, a: &[Cell]) -> PResult<bool> {
-    write_impl(m, None, a[0], WOpts::writeq())
-}
-fn writeq2(m: &mut Machine, a: &[Cell]) -> PResult<bool> {
-    let s = stream_arg(m, a[0])?;
-    write_impl(m, Some(s), a[1], WOpts::writeq())
-}
-fn print1(m: &mut Machine, a: &[Cell]) -> PResult<bool> {
-    write_impl(m, None, a[0], WOpts::print())
-}
-fn print2(m: &mut Machine, a: &[Cell]) -> PResult<bool> {
-    let s = stream_arg(m, a[0])?;
-    write_impl(m, Some(s), a[1], WOpts::print())
-}
-fn write_canonical1(m: &mut Machine, a: &[Cell]) -> PResult<bool> {
-    write_impl(m, None, a[0], WOpts::canonical())
-}
-fn write_canonical2(m: &mut Machine, a: &[Cell]) -> PResult<bool> {
-    let s = stream_arg(m, a[0])?;
-    write_impl(m, Some(s), a[1], WOpts::canonical())
-}
+
 fn write_term2(m: &mut Machine, a: &[Cell]) -> PResult<bool> {
     let o = write_options(m, a[1])?;
     write_impl(m, None, a[0], o)
@@ -1710,11 +1655,8 @@ fn occurrences(t: &FlatTerm) -> Vec<u32> {
     count
 }
 
-fn read1(m: &mut Machine, a: &[Cell]) -> PResult<bool> {
-    read_impl(m, None, a[0], Cell::Atom(atoms::NIL))
-}
-fn read2(m: &mut Machine, a: &[Cell]) -> PResult<bool> {
-    read_impl(m, Some(a[0]), a[1], Cell::Atom(atoms::NIL))
+stream_forms! {
+    read1, read2 => read_impl(Cell::Atom(atoms::NIL));
 }
 fn read_term2(m: &mut Machine, a: &[Cell]) -> PResult<bool> {
     read_impl(m, None, a[0], a[1])
@@ -2409,23 +2351,25 @@ fn told(m: &mut Machine, _a: &[Cell]) -> PResult<bool> {
     Ok(true)
 }
 
-fn seeing(m: &mut Machine, a: &[Cell]) -> PResult<bool> {
-    let i = st(m).cur_input();
-    let t = if i == USER_INPUT {
+/// How `seeing/1` and `telling/1` name the current stream `i`: `user` for
+/// the standard one of its direction (`user`), else its stream term.
+fn edinburgh_name(m: &mut Machine, i: usize, user: usize) -> Cell {
+    if i == user {
         Cell::Atom(atoms::USER)
     } else {
         stream_term(m, i)
-    };
+    }
+}
+
+fn seeing(m: &mut Machine, a: &[Cell]) -> PResult<bool> {
+    let i = st(m).cur_input();
+    let t = edinburgh_name(m, i, USER_INPUT);
     Ok(m.unify(a[0], t))
 }
 
 fn telling(m: &mut Machine, a: &[Cell]) -> PResult<bool> {
     let i = st(m).cur_output();
-    let t = if i == USER_OUTPUT {
-        Cell::Atom(atoms::USER)
-    } else {
-        stream_term(m, i)
-    };
+    let t = edinburgh_name(m, i, USER_OUTPUT);
     Ok(m.unify(a[0], t))
 }
 
