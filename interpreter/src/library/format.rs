@@ -613,66 +613,8 @@ mod tests {
     //! Expected texts are SWI-Prolog 9.0.4's output for the same calls.
 
     use super::*;
+    use crate::term::test_terms::{build, l, lt, T, T::*};
     use crate::term::{Atom, FlatTerm};
-    use std::sync::Arc;
-
-    /// Argument descriptions.
-    #[derive(Clone)]
-    enum T {
-        A(&'static str),
-        I(i64),
-        F(f64),
-        S(&'static str),
-        B(&'static str),
-        V,
-        C(&'static str, Vec<T>),
-        L(Vec<T>),
-        P(Vec<T>),
-    }
-    use T::*;
-
-    fn build(ft: &mut FlatTerm, t: &T) -> Cell {
-        match t {
-            A(s) => Cell::Atom(Atom::new(s)),
-            I(i) => Cell::Int(*i),
-            F(f) => Cell::Flt(*f),
-            S(s) => {
-                ft.strs.push(Arc::from(*s));
-                Cell::Str(ft.strs.len() as u32 - 1)
-            }
-            B(s) => {
-                ft.bigs.push(Arc::new(s.parse::<BigInt>().expect("big")));
-                Cell::Big(ft.bigs.len() as u32 - 1)
-            }
-            V => {
-                ft.nvars += 1;
-                Cell::Ref(ft.nvars - 1)
-            }
-            C(f, args) => {
-                let cells: Vec<Cell> = args.iter().map(|a| build(ft, a)).collect();
-                let at = ft.cells.len() as u32;
-                ft.cells.push(Cell::Fun(Atom::new(f), cells.len() as u32));
-                ft.cells.extend(cells);
-                Cell::Cmp(at)
-            }
-            // A proper list, or (P) a partial list ending in a variable.
-            L(items) | P(items) => {
-                let mut acc = if matches!(t, P(_)) {
-                    build(ft, &V)
-                } else {
-                    Cell::Atom(atoms::NIL)
-                };
-                for it in items.iter().rev() {
-                    let h = build(ft, it);
-                    let at = ft.cells.len() as u32;
-                    ft.cells.push(h);
-                    ft.cells.push(acc);
-                    acc = Cell::Lst(at);
-                }
-                acc
-            }
-        }
-    }
 
     fn run_at(fmt: &str, args: &[T], col: usize) -> (String, Result<(), FormatError>) {
         let mut ft = FlatTerm::default();
@@ -712,7 +654,7 @@ mod tests {
         );
         ok("~~ ~k", &[C("+", vec![I(1), I(2)])], "~ +(1,2)");
         ok("~p", &[C("$VAR", vec![I(1)])], "B");
-        ok("~q", &[P(vec![A("a"), A("B")])], "[a,'B'|_0]");
+        ok("~q", &[lt(vec![A("a"), A("B")], V(0))], "[a,'B'|_0]");
         ok("~p", &[S("str")], "\"str\"");
         ok("~q", &[S("str")], "\"str\"");
         ok("~w", &[C("f", vec![C("$VAR", vec![I(3)])])], "f(D)");
@@ -728,7 +670,7 @@ mod tests {
                 vec![
                     A("A"),
                     C("$VAR", vec![I(1)]),
-                    L(vec![A("a")]),
+                    l(vec![A("a")]),
                     C("{}", vec![A("b")]),
                     S("s"),
                 ],
@@ -751,10 +693,10 @@ mod tests {
         ok("~a~a", &[A("abc"), A("d")], "abcd");
         ok(
             "~s and ~s",
-            &[L(vec![I(104), I(105)]), S("str")],
+            &[l(vec![I(104), I(105)]), S("str")],
             "hi and str",
         );
-        ok("~s", &[L(vec![A("a"), A("b")])], "ab");
+        ok("~s", &[l(vec![A("a"), A("b")])], "ab");
         ok("~s", &[A("abc")], "abc");
         ok("~s", &[A("[]")], "");
         ok("~s", &[S("a\tb")], "a\tb");
@@ -1067,7 +1009,7 @@ mod tests {
             FormatError::ArgumentType('a', _)
         ));
         assert!(matches!(
-            err("~a", &[V]),
+            err("~a", &[V(0)]),
             FormatError::ArgumentType('a', Cell::Ref(_))
         ));
         assert_eq!(err("~w ~w", &[A("a")]), FormatError::NotEnoughArguments);
@@ -1085,14 +1027,17 @@ mod tests {
             FormatError::ArgumentType('s', _)
         ));
         assert!(matches!(
-            err("~s", &[P(vec![I(97)])]),
+            err("~s", &[lt(vec![I(97)], V(0))]),
             FormatError::ArgumentType('s', _)
         ));
         assert!(matches!(
-            err("~s", &[L(vec![I(-1)])]),
+            err("~s", &[l(vec![I(-1)])]),
             FormatError::ArgumentType('s', _)
         ));
-        assert!(matches!(err("~s", &[V]), FormatError::ArgumentType('s', _)));
+        assert!(matches!(
+            err("~s", &[V(0)]),
+            FormatError::ArgumentType('s', _)
+        ));
         assert!(matches!(
             err("~c", &[A("a")]),
             FormatError::ArgumentType('c', _)
@@ -1101,7 +1046,10 @@ mod tests {
             err("~c", &[I(-1)]),
             FormatError::ArgumentType('c', _)
         ));
-        assert!(matches!(err("~c", &[V]), FormatError::ArgumentType('c', _)));
+        assert!(matches!(
+            err("~c", &[V(0)]),
+            FormatError::ArgumentType('c', _)
+        ));
         assert_eq!(
             err("~1r", &[I(5)]),
             FormatError::Domain("radix", Cell::Int(1))
@@ -1114,15 +1062,15 @@ mod tests {
             err("~8r", &[F(1.0)]),
             FormatError::ArgumentType('r', _)
         ));
-        assert_eq!(err("~d", &[V]), FormatError::Instantiation);
-        assert_eq!(err("~e", &[V]), FormatError::Instantiation);
+        assert_eq!(err("~d", &[V(0)]), FormatError::Instantiation);
+        assert_eq!(err("~e", &[V(0)]), FormatError::Instantiation);
         assert!(matches!(
             err("~e", &[A("a")]),
             FormatError::Type("evaluable", _)
         ));
         assert_eq!(err("~*c", &[A("a"), I(120)]), FormatError::StarArgument);
         assert_eq!(err("~*c", &[I(-1), I(120)]), FormatError::StarArgument);
-        assert_eq!(err("~*c", &[V, I(120)]), FormatError::StarArgument);
+        assert_eq!(err("~*c", &[V(0), I(120)]), FormatError::StarArgument);
         assert_eq!(err("~i", &[]), FormatError::NotEnoughArguments);
         assert!(matches!(
             err("~99999999999999999999c", &[I(65)]),

@@ -7,6 +7,8 @@ pub mod chars;
 pub mod cycles;
 pub mod flat;
 pub mod store;
+#[cfg(test)]
+pub(crate) mod test_terms;
 pub mod write;
 
 pub use atom::{atoms, Atom};

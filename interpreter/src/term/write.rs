@@ -1060,32 +1060,11 @@ mod tests {
     //! Expected texts are SWI-Prolog 9.0.4's output for the same terms.
 
     use super::*;
+    use crate::term::test_terms::{flat, l, lt, nested, T, T::*};
     use crate::term::FlatTerm;
-    use num_bigint::BigInt;
-    use std::sync::Arc;
-
-    /// A term description that builds into a flat term.
-    #[derive(Clone)]
-    enum T {
-        A(&'static str),
-        I(i64),
-        F(f64),
-        S(&'static str),
-        V(u32),
-        B(&'static str),
-        C(&'static str, Vec<T>),
-        L(Vec<T>, Box<T>),
-    }
-    use T::*;
 
     fn c(f: &'static str, args: Vec<T>) -> T {
         C(f, args)
-    }
-    fn l(items: Vec<T>) -> T {
-        L(items, Box::new(A("[]")))
-    }
-    fn lt(items: Vec<T>, tail: T) -> T {
-        L(items, Box::new(tail))
     }
     fn op2(f: &'static str, a: T, b: T) -> T {
         C(f, vec![a, b])
@@ -1094,63 +1073,16 @@ mod tests {
         C(f, vec![a])
     }
 
-    /// Build `t` into `ft`, returning its cell (recursive: test terms are
-    /// small).
-    fn build(ft: &mut FlatTerm, t: &T) -> Cell {
-        match t {
-            A(s) => Cell::Atom(Atom::new(s)),
-            I(i) => Cell::Int(*i),
-            F(f) => Cell::Flt(*f),
-            S(s) => {
-                ft.strs.push(Arc::from(*s));
-                Cell::Str(ft.strs.len() as u32 - 1)
-            }
-            V(n) => {
-                ft.nvars = ft.nvars.max(n + 1);
-                Cell::Ref(*n)
-            }
-            B(s) => {
-                ft.bigs
-                    .push(Arc::new(s.parse::<BigInt>().expect("big literal")));
-                Cell::Big(ft.bigs.len() as u32 - 1)
-            }
-            C(f, args) => {
-                let cells: Vec<Cell> = args.iter().map(|a| build(ft, a)).collect();
-                let at = ft.cells.len() as u32;
-                ft.cells.push(Cell::Fun(Atom::new(f), cells.len() as u32));
-                ft.cells.extend(cells);
-                Cell::Cmp(at)
-            }
-            L(items, tail) => {
-                let mut acc = build(ft, tail);
-                for it in items.iter().rev() {
-                    let h = build(ft, it);
-                    let at = ft.cells.len() as u32;
-                    ft.cells.push(h);
-                    ft.cells.push(acc);
-                    acc = Cell::Lst(at);
-                }
-                acc
-            }
-        }
-    }
-
-    fn flat(t: &T) -> FlatTerm {
-        let mut ft = FlatTerm {
-            cells: vec![Cell::Atom(atoms::NIL)],
-            ..Default::default()
-        };
-        let root = build(&mut ft, t);
-        ft.cells[0] = root;
-        ft
+    /// `ft` written with `opts` under the default operators.
+    fn written(ft: &FlatTerm, opts: &WriteOptions) -> String {
+        let ops = OpTable::with_defaults();
+        let mut s = String::new();
+        write_term(ft, ft.root(), opts, &ops, &mut s);
+        s
     }
 
     fn with(t: &T, opts: &WriteOptions) -> String {
-        let ft = flat(t);
-        let ops = OpTable::with_defaults();
-        let mut s = String::new();
-        write_term(&ft, ft.root(), opts, &ops, &mut s);
-        s
+        written(&flat(t), opts)
     }
     fn wq(t: &T) -> String {
         with(t, &WriteOptions::writeq())
@@ -1639,19 +1571,10 @@ mod tests {
     #[test]
     fn long_list_does_not_overflow() {
         on_small_stack(|| {
-            let mut ft = FlatTerm::default();
-            ft.cells.push(Cell::Atom(atoms::NIL));
-            let mut acc = Cell::Atom(atoms::NIL);
-            for i in (0..BIG).rev() {
-                let at = ft.cells.len() as u32;
-                ft.cells.push(Cell::Int(i as i64 % 10));
-                ft.cells.push(acc);
-                acc = Cell::Lst(at);
-            }
-            ft.cells[0] = acc;
-            let mut s = String::new();
-            let ops = OpTable::with_defaults();
-            write_term(&ft, ft.root(), &WriteOptions::writeq(), &ops, &mut s);
+            let ft = nested(BIG, Cell::Atom(atoms::NIL), |k, tail| {
+                vec![Cell::Int(k as i64 % 10), tail]
+            });
+            let s = written(&ft, &WriteOptions::writeq());
             assert_eq!(s.len(), 2 * BIG as usize + 1);
             assert!(s.starts_with("[0,1,2,"));
             assert!(s.ends_with(",8,9]"));
@@ -1661,41 +1584,20 @@ mod tests {
     #[test]
     fn deep_compound_does_not_overflow() {
         on_small_stack(|| {
-            let mut ft = FlatTerm::default();
-            ft.cells.push(Cell::Atom(atoms::NIL));
             let f = Atom::new("f");
-            let mut acc = Cell::Atom(Atom::new("a"));
-            for _ in 0..BIG {
-                let at = ft.cells.len() as u32;
-                ft.cells.push(Cell::Fun(f, 1));
-                ft.cells.push(acc);
-                acc = Cell::Cmp(at);
-            }
-            ft.cells[0] = acc;
-            let ops = OpTable::with_defaults();
-            let mut s = String::new();
-            write_term(&ft, ft.root(), &WriteOptions::writeq(), &ops, &mut s);
+            let a = Cell::Atom(Atom::new("a"));
+            let ft = nested(BIG, a, |_, arg| vec![Cell::Fun(f, 1), arg]);
+            let s = written(&ft, &WriteOptions::writeq());
             assert_eq!(s.len(), 3 * BIG as usize + 1);
             assert!(s.starts_with("f(f(f("));
             assert_eq!(&s[2 * BIG as usize - 2..2 * BIG as usize + 3], "f(a))");
             assert!(s.ends_with(")))"));
             // Canonical naming scans the term too.
-            let mut s = String::new();
-            write_term(&ft, ft.root(), &WriteOptions::canonical(), &ops, &mut s);
+            let s = written(&ft, &WriteOptions::canonical());
             assert_eq!(s.len(), 3 * BIG as usize + 1);
             // And a deep prefix-operator chain.
-            let mut ft = FlatTerm::default();
-            ft.cells.push(Cell::Atom(atoms::NIL));
-            let mut acc = Cell::Atom(Atom::new("a"));
-            for _ in 0..BIG {
-                let at = ft.cells.len() as u32;
-                ft.cells.push(Cell::Fun(atoms::MINUS, 1));
-                ft.cells.push(acc);
-                acc = Cell::Cmp(at);
-            }
-            ft.cells[0] = acc;
-            let mut s = String::new();
-            write_term(&ft, ft.root(), &WriteOptions::writeq(), &ops, &mut s);
+            let ft = nested(BIG, a, |_, arg| vec![Cell::Fun(atoms::MINUS, 1), arg]);
+            let s = written(&ft, &WriteOptions::writeq());
             assert!(s.starts_with("- - -"));
             assert!(s.ends_with("- -a"));
         });
@@ -1705,41 +1607,21 @@ mod tests {
     fn long_operator_chain_does_not_overflow() {
         on_small_stack(|| {
             // a :- b0, b1, ..., right-nested, and a left-nested sum.
-            let mut ft = FlatTerm::default();
-            ft.cells.push(Cell::Atom(atoms::NIL));
             let b = Cell::Atom(Atom::new("b"));
-            let mut acc = b;
-            for _ in 0..BIG {
-                let at = ft.cells.len() as u32;
-                ft.cells.push(Cell::Fun(atoms::COMMA, 2));
-                ft.cells.push(b);
-                ft.cells.push(acc);
-                acc = Cell::Cmp(at);
-            }
+            let mut ft = nested(BIG, b, |_, rest| vec![Cell::Fun(atoms::COMMA, 2), b, rest]);
             let at = ft.cells.len() as u32;
+            let body = ft.cells[0];
             ft.cells.push(Cell::Fun(atoms::NECK, 2));
             ft.cells.push(Cell::Atom(Atom::new("a")));
-            ft.cells.push(acc);
+            ft.cells.push(body);
             ft.cells[0] = Cell::Cmp(at);
-            let ops = OpTable::with_defaults();
-            let mut s = String::new();
-            write_term(&ft, ft.root(), &WriteOptions::writeq(), &ops, &mut s);
+            let s = written(&ft, &WriteOptions::writeq());
             assert_eq!(s.len(), 3 + 2 * BIG as usize + 1);
             assert!(s.starts_with("a:-b,b,b"));
 
-            let mut ft = FlatTerm::default();
-            ft.cells.push(Cell::Atom(atoms::NIL));
-            let mut acc = Cell::Int(1);
-            for _ in 0..BIG {
-                let at = ft.cells.len() as u32;
-                ft.cells.push(Cell::Fun(atoms::PLUS, 2));
-                ft.cells.push(acc);
-                ft.cells.push(Cell::Int(1));
-                acc = Cell::Cmp(at);
-            }
-            ft.cells[0] = acc;
-            let mut s = String::new();
-            write_term(&ft, ft.root(), &WriteOptions::writeq(), &ops, &mut s);
+            let one = Cell::Int(1);
+            let ft = nested(BIG, one, |_, sum| vec![Cell::Fun(atoms::PLUS, 2), sum, one]);
+            let s = written(&ft, &WriteOptions::writeq());
             assert_eq!(s.len(), 2 * BIG as usize + 1);
             assert!(s.starts_with("1+1+1"));
         });
