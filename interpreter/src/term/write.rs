@@ -522,6 +522,41 @@ enum Task {
     ListTail { tail: Cell, depth: usize },
 }
 
+impl Task {
+    /// Write `cell`, a subterm one level below `depth`, as an argument or a
+    /// list element (priority 999: a comma in it is bracketed).
+    fn arg(cell: Cell, depth: usize) -> Task {
+        Task::Term {
+            cell,
+            prec: 999,
+            depth: depth + 1,
+            op_arg: false,
+        }
+    }
+
+    /// Write `cell`, a subterm one level below `depth`, between brackets
+    /// of its own (priority 1200).
+    fn bracketed(cell: Cell, depth: usize) -> Task {
+        Task::Term {
+            cell,
+            prec: 1200,
+            depth: depth + 1,
+            op_arg: false,
+        }
+    }
+
+    /// Write `cell`, an operand one level below `depth`, in a context of
+    /// priority `prec`.
+    fn operand(cell: Cell, prec: u32, depth: usize) -> Task {
+        Task::Term {
+            cell,
+            prec,
+            depth: depth + 1,
+            op_arg: true,
+        }
+    }
+}
+
 struct Writer<'w, 'o, S: Store> {
     store: &'w S,
     opts: &'w WriteOptions<'w>,
@@ -783,12 +818,7 @@ impl<S: Store> Writer<'_, '_, S> {
         if self.opts.brace_terms && f == atoms::CURLY && n == 1 {
             self.out.put_token("{");
             stack.push(Task::Char('}'));
-            stack.push(Task::Term {
-                cell: arg(0),
-                prec: 1200,
-                depth: depth + 1,
-                op_arg: false,
-            });
+            stack.push(Task::bracketed(arg(0), depth));
             return;
         }
 
@@ -801,31 +831,16 @@ impl<S: Store> Writer<'_, '_, S> {
                 }
                 self.out.put_char('(');
                 stack.push(Task::Char(')'));
-                stack.push(Task::Term {
-                    cell: tail,
-                    prec: 999,
-                    depth: depth + 1,
-                    op_arg: false,
-                });
+                stack.push(Task::arg(tail, depth));
                 stack.push(Task::Comma);
-                stack.push(Task::Term {
-                    cell: head,
-                    prec: 999,
-                    depth: depth + 1,
-                    op_arg: false,
-                });
+                stack.push(Task::arg(head, depth));
             } else {
                 self.out.put_char('[');
                 stack.push(Task::ListTail {
                     tail,
                     depth: depth + 1,
                 });
-                stack.push(Task::Term {
-                    cell: head,
-                    prec: 999,
-                    depth: depth + 1,
-                    op_arg: false,
-                });
+                stack.push(Task::arg(head, depth));
             }
             return;
         }
@@ -833,10 +848,8 @@ impl<S: Store> Writer<'_, '_, S> {
         if !self.opts.ignore_ops {
             if n == 1 {
                 if let Some(def) = self.ops.prefix(f) {
-                    let embrace = def.priority > prec;
-                    if embrace {
-                        self.out.open_brace();
-                        stack.push(Task::Char(')'));
+                    if def.priority > prec {
+                        self.embrace(stack);
                     }
                     self.atom(f);
                     self.out.flags |= PREFIX_OP;
@@ -854,29 +867,16 @@ impl<S: Store> Writer<'_, '_, S> {
                     {
                         // `- (1)`, `- (1^2)`, `- (a^2)` (conformity #135,
                         // #183, #260).
-                        self.out.open_brace();
-                        stack.push(Task::Char(')'));
-                        stack.push(Task::Term {
-                            cell: arg(0),
-                            prec: 1200,
-                            depth: depth + 1,
-                            op_arg: false,
-                        });
+                        self.embrace(stack);
+                        stack.push(Task::bracketed(arg(0), depth));
                         return;
                     }
-                    stack.push(Task::Term {
-                        cell: arg(0),
-                        prec: argp,
-                        depth: depth + 1,
-                        op_arg: true,
-                    });
+                    stack.push(Task::operand(arg(0), argp, depth));
                     return;
                 }
                 if let Some(def) = self.ops.postfix(f) {
-                    let embrace = def.priority > prec;
-                    if embrace {
-                        self.out.open_brace();
-                        stack.push(Task::Char(')'));
+                    if def.priority > prec {
+                        self.embrace(stack);
                     }
                     stack.push(Task::Postfix(f));
                     let (left, _) = def.typ.arg_priorities(def.priority);
@@ -888,18 +888,11 @@ impl<S: Store> Writer<'_, '_, S> {
                 // `writeq` writes `'|'(a, b)` canonically so that it reads
                 // back (SWI-Prolog, which reads `'|'/2`, writes `a|b`).
                 if let Some(def) = self.ops.infix(f) {
-                    let embrace = def.priority > prec;
-                    if embrace {
-                        self.out.open_brace();
-                        stack.push(Task::Char(')'));
+                    if def.priority > prec {
+                        self.embrace(stack);
                     }
                     let (left, right) = def.typ.arg_priorities(def.priority);
-                    stack.push(Task::Term {
-                        cell: arg(1),
-                        prec: right,
-                        depth: depth + 1,
-                        op_arg: true,
-                    });
+                    stack.push(Task::operand(arg(1), right, depth));
                     stack.push(Task::Infix(f));
                     self.push_left_operand(arg(0), left, def.priority, depth, stack);
                     return;
@@ -923,6 +916,14 @@ impl<S: Store> Writer<'_, '_, S> {
         });
     }
 
+    /// Open a bracket now and push its closing one, to come after the tasks
+    /// pushed next: around an operator term whose priority is above its
+    /// context's, or a sign's operand that `iso` brackets.
+    fn embrace(&mut self, stack: &mut Vec<Task>) {
+        self.out.open_brace();
+        stack.push(Task::Char(')'));
+    }
+
     /// Push the left operand `l` of an infix or postfix operator of priority
     /// `p` (context priority `left`). It is bracketed when, written bare, the
     /// operator would be read into it: when an operator term on its right
@@ -938,21 +939,11 @@ impl<S: Store> Writer<'_, '_, S> {
     ) {
         if self.right_spine_open(l, left, p) {
             stack.push(Task::Char(')'));
-            stack.push(Task::Term {
-                cell: l,
-                prec: 1200,
-                depth: depth + 1,
-                op_arg: false,
-            });
+            stack.push(Task::bracketed(l, depth));
             stack.push(Task::OpenBrace);
             return;
         }
-        stack.push(Task::Term {
-            cell: l,
-            prec: left,
-            depth: depth + 1,
-            op_arg: true,
-        });
+        stack.push(Task::operand(l, left, depth));
     }
 
     /// Does some operator term on the right spine of `t` (written in a
@@ -1034,22 +1025,12 @@ impl<S: Store> Writer<'_, '_, S> {
                     tail: rest,
                     depth: depth + 1,
                 });
-                stack.push(Task::Term {
-                    cell: head,
-                    prec: 999,
-                    depth: depth + 1,
-                    op_arg: false,
-                });
+                stack.push(Task::arg(head, depth));
             }
             None => {
                 self.out.put_char('|');
                 stack.push(Task::Char(']'));
-                stack.push(Task::Term {
-                    cell: t,
-                    prec: 999,
-                    depth: depth + 1,
-                    op_arg: false,
-                });
+                stack.push(Task::arg(t, depth));
             }
         }
     }
