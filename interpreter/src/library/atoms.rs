@@ -684,20 +684,17 @@ fn concat3(m: &mut Machine, args: &[Cell], st: &mut State, how: Concat) -> PResu
         Concat::Text if matches!(c, Cell::Str(_)) => Out::Str,
         Concat::Text => Out::Atom,
     };
-    if let Some(ta) = ta {
-        return Ok(match tc.strip_prefix(ta.as_str()) {
+    // One part known: the other is what remains of the whole.
+    let rest = match (&ta, &tb) {
+        (Some(ta), _) => Some((tc.strip_prefix(ta.as_str()), b)),
+        (_, Some(tb)) => Some((tc.strip_suffix(tb.as_str()), a)),
+        _ => None,
+    };
+    if let Some((rest, other)) = rest {
+        return Ok(match rest {
             Some(rest) => {
                 let r = out_cell(m, rest, kind);
-                m.unify(b, r)
-            }
-            None => false,
-        });
-    }
-    if let Some(tb) = tb {
-        return Ok(match tc.strip_suffix(tb.as_str()) {
-            Some(rest) => {
-                let r = out_cell(m, rest, kind);
-                m.unify(a, r)
+                m.unify(other, r)
             }
             None => false,
         });
