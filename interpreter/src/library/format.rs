@@ -95,21 +95,8 @@ const LIMIT: i64 = 1 << 24;
 /// Format `args` according to `fmt`, appending to `out`. `column_start` is the
 /// output column at entry, so that `~t~20|` lines up after earlier output on
 /// the line. On error, `out` holds the text produced before the error (SWI
-/// prints it too). Arguments that need evaluation are a type error; see
-/// [`format_with`].
-pub fn format<S: Store>(
-    store: &S,
-    fmt: &str,
-    args: &[Cell],
-    ops: &OpTable,
-    out: &mut String,
-    column_start: usize,
-) -> Result<(), FormatError> {
-    format_with(store, fmt, args, ops, out, column_start, None)
-}
-
-/// [`format`] with an evaluator for numeric directives whose argument is not
-/// a number.
+/// prints it too). `eval` evaluates the argument of a numeric directive that
+/// is not a number; without one, such an argument is a type error.
 pub fn format_with<S: Store>(
     store: &S,
     fmt: &str,
@@ -621,7 +608,7 @@ mod tests {
         let cells: Vec<Cell> = args.iter().map(|a| build(&mut ft, a)).collect();
         let ops = OpTable::with_defaults();
         let mut out = String::new();
-        let r = format(&ft, fmt, &cells, &ops, &mut out, col);
+        let r = format_with(&ft, fmt, &cells, &ops, &mut out, col, None);
         (out, r)
     }
 
