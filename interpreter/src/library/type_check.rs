@@ -165,40 +165,31 @@ pub fn is_callable(c: Cell) -> bool {
 
 // ----------------------------------------------------------------- tests
 
-fn var1(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
-    Ok(matches!(m.deref(args[0]), Cell::Ref(_)))
+/// The type tests that look at one cell (ISO 8.3, and SWI-Prolog's
+/// `string/1`): each native is whether its argument, dereferenced, is of
+/// one kind.
+macro_rules! cell_tests {
+    ($($name:ident => $test:expr;)+) => {
+        $(
+            fn $name(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
+                let test: fn(Cell) -> bool = $test;
+                Ok(test(m.deref(args[0])))
+            }
+        )+
+    };
 }
 
-fn nonvar1(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
-    Ok(!matches!(m.deref(args[0]), Cell::Ref(_)))
-}
-
-fn atom1(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
-    Ok(matches!(m.deref(args[0]), Cell::Atom(_)))
-}
-
-fn number1(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
-    Ok(m.deref(args[0]).is_number())
-}
-
-fn integer1(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
-    Ok(m.deref(args[0]).is_integer())
-}
-
-fn float1(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
-    Ok(matches!(m.deref(args[0]), Cell::Flt(_)))
-}
-
-fn atomic1(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
-    Ok(m.deref(args[0]).is_atomic())
-}
-
-fn compound1(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
-    Ok(m.deref(args[0]).is_compound())
-}
-
-fn callable1(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
-    Ok(is_callable(m.deref(args[0])))
+cell_tests! {
+    var1 => |c| matches!(c, Cell::Ref(_));
+    nonvar1 => |c| !matches!(c, Cell::Ref(_));
+    atom1 => |c| matches!(c, Cell::Atom(_));
+    number1 => |c| c.is_number();
+    integer1 => |c| c.is_integer();
+    float1 => |c| matches!(c, Cell::Flt(_));
+    atomic1 => |c| c.is_atomic();
+    compound1 => |c| c.is_compound();
+    callable1 => is_callable;
+    string1 => |c| matches!(c, Cell::Str(_));
 }
 
 fn is_list1(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
@@ -207,10 +198,6 @@ fn is_list1(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
 
 fn ground1(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     Ok(is_ground(&m.heap, args[0]))
-}
-
-fn string1(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
-    Ok(matches!(m.deref(args[0]), Cell::Str(_)))
 }
 
 /// There are no dicts in envision: `is_dict/1` is always false.
