@@ -868,17 +868,21 @@ mod tests {
         assert_eq!(s.find(), Some(2));
     }
 
+    /// The table of the call variant `(i)` with answers `width` wide, as
+    /// `'$tbl_variant'/4` finds or makes it.
+    fn table_of(st: &mut TablingState, h: &Heap, i: i64, width: usize) -> u32 {
+        st.variants.flatten(h, &[Cell::Int(i)]).unwrap();
+        st.table_for(FlatTerm::default, width, None, (atoms::NIL, 0))
+            .0
+    }
+
     #[test]
     fn a_leader_completes_its_component() {
         let mut st = TablingState::default();
         let h = Heap::default();
-        let mk = |st: &mut TablingState, i: i64| {
-            st.variants.flatten(&h, &[Cell::Int(i)]).unwrap();
-            st.table_for(FlatTerm::default, 0, None, (atoms::NIL, 0))
-        };
-        let (a, _) = mk(&mut st, 1);
+        let a = table_of(&mut st, &h, 1, 0);
         assert_eq!(st.next_for(a, true), Next::Eval);
-        let (b, _) = mk(&mut st, 2);
+        let b = table_of(&mut st, &h, 2, 0);
         assert_eq!(st.next_for(b, true), Next::Eval);
         // b calls a: a consumer in a's component.
         assert_eq!(st.next_for(a, false), Next::Consume);
@@ -895,8 +899,7 @@ mod tests {
     fn a_round_repeats_when_a_consumer_missed_answers() {
         let mut st = TablingState::default();
         let h = Heap::default();
-        st.variants.flatten(&h, &[Cell::Int(1)]).unwrap();
-        let (a, _) = st.table_for(FlatTerm::default, 1, None, (atoms::NIL, 0));
+        let a = table_of(&mut st, &h, 1, 1);
         st.next_for(a, true);
         st.exhausted(a);
         let tab = st.tables.get_mut(&a).unwrap();
@@ -912,8 +915,7 @@ mod tests {
     fn abandoning_removes_what_was_being_filled() {
         let mut st = TablingState::default();
         let h = Heap::default();
-        st.variants.flatten(&h, &[Cell::Int(1)]).unwrap();
-        let (a, _) = st.table_for(FlatTerm::default, 0, None, (atoms::NIL, 0));
+        let a = table_of(&mut st, &h, 1, 0);
         st.next_for(a, true);
         let (d, s) = st.top_serial().unwrap();
         st.abandon(d, s);
