@@ -876,6 +876,15 @@ mod tests {
             .0
     }
 
+    /// A tabling state evaluating one new table, of the variant `(1)`.
+    fn one_evaluation(width: usize) -> (TablingState, Heap, u32) {
+        let mut st = TablingState::default();
+        let h = Heap::default();
+        let a = table_of(&mut st, &h, 1, width);
+        st.next_for(a, true);
+        (st, h, a)
+    }
+
     #[test]
     fn a_leader_completes_its_component() {
         let mut st = TablingState::default();
@@ -897,10 +906,7 @@ mod tests {
 
     #[test]
     fn a_round_repeats_when_a_consumer_missed_answers() {
-        let mut st = TablingState::default();
-        let h = Heap::default();
-        let a = table_of(&mut st, &h, 1, 1);
-        st.next_for(a, true);
+        let (mut st, h, a) = one_evaluation(1);
         st.exhausted(a);
         let tab = st.tables.get_mut(&a).unwrap();
         tab.answers.flatten(&h, &[Cell::Int(7)]).unwrap();
@@ -913,10 +919,7 @@ mod tests {
 
     #[test]
     fn abandoning_removes_what_was_being_filled() {
-        let mut st = TablingState::default();
-        let h = Heap::default();
-        let a = table_of(&mut st, &h, 1, 0);
-        st.next_for(a, true);
+        let (mut st, h, _) = one_evaluation(0);
         let (d, s) = st.top_serial().unwrap();
         st.abandon(d, s);
         assert!(st.tables.is_empty() && !st.evaluating());
