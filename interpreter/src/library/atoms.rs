@@ -25,6 +25,7 @@
 //! candidate), never heap cells, and which look one answer ahead so that the
 //! last answer leaves no choicepoint.
 
+use crate::library::args::{only_char, single_char};
 use crate::machine::copy;
 use crate::machine::database::{
     Builtin,
@@ -127,20 +128,6 @@ fn code_char(e: Cell) -> PResult<char> {
             .ok_or_else(|| PrologError::representation_err("character_code")),
         Cell::Big(_) => Err(PrologError::representation_err("character_code")),
         _ => Err(PrologError::type_err("character_code", e)),
-    }
-}
-
-/// The character of a one-character atom, if `c` is one.
-fn single_char(c: Cell) -> Option<char> {
-    match c {
-        Cell::Atom(a) => {
-            let mut it = a.name().chars();
-            match (it.next(), it.next()) {
-                (Some(ch), None) => Some(ch),
-                _ => None,
-            }
-        }
-        _ => None,
     }
 }
 
@@ -697,20 +684,17 @@ fn concat3(m: &mut Machine, args: &[Cell], st: &mut State, how: Concat) -> PResu
         Concat::Text if matches!(c, Cell::Str(_)) => Out::Str,
         Concat::Text => Out::Atom,
     };
-    if let Some(ta) = ta {
-        return Ok(match tc.strip_prefix(ta.as_str()) {
+    // One part known: the other is what remains of the whole.
+    let rest = match (&ta, &tb) {
+        (Some(ta), _) => Some((tc.strip_prefix(ta.as_str()), b)),
+        (_, Some(tb)) => Some((tc.strip_suffix(tb.as_str()), a)),
+        _ => None,
+    };
+    if let Some((rest, other)) = rest {
+        return Ok(match rest {
             Some(rest) => {
                 let r = out_cell(m, rest, kind);
-                m.unify(b, r)
-            }
-            None => false,
-        });
-    }
-    if let Some(tb) = tb {
-        return Ok(match tc.strip_suffix(tb.as_str()) {
-            Some(rest) => {
-                let r = out_cell(m, rest, kind);
-                m.unify(a, r)
+                m.unify(other, r)
             }
             None => false,
         });
@@ -1580,17 +1564,14 @@ fn ct_char(m: &Machine, c: Cell) -> PResult<Option<i64>> {
             Err(PrologError::type_err("character", c))
         }
         Cell::Big(_) => Err(PrologError::domain_err("character", c)),
-        Cell::Str(i) => {
-            let mut it = m.heap.string(i).chars();
-            match (it.next(), it.next()) {
-                (Some(ch), None) => Ok(Some(i64::from(u32::from(ch)))),
-                _ => Err(PrologError::type_err("character", c)),
-            }
+        _ => {
+            let ch = match c {
+                Cell::Str(i) => only_char(m.heap.string(i)),
+                _ => single_char(c),
+            };
+            ch.map(|ch| Some(i64::from(u32::from(ch))))
+                .ok_or_else(|| PrologError::type_err("character", c))
         }
-        _ => match single_char(c) {
-            Some(ch) => Ok(Some(i64::from(u32::from(ch)))),
-            None => Err(PrologError::type_err("character", c)),
-        },
     }
 }
 

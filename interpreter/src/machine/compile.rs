@@ -10,6 +10,7 @@
 //! (`call/1` compiles its goal into a temporary clause whose variables are the
 //! goal's own variables).
 
+use super::copy::{copy_atomic, push_block};
 use super::database::{Database, Predicate};
 use super::error::{Culprit, PResult, PrologError};
 use crate::term::{atoms, Atom, Cell, FlatTerm, Store};
@@ -228,15 +229,7 @@ impl<'a, S: Store> Compiler<'a, S> {
     fn leaf(&mut self, c: Cell) -> Cell {
         match c {
             Cell::Ref(v) => self.slot(v, c),
-            Cell::Big(i) => {
-                self.bigs.push(Arc::new(self.store.big(i).clone()));
-                Cell::Big(self.bigs.len() as u32 - 1)
-            }
-            Cell::Str(i) => {
-                self.strs.push(Arc::from(self.store.string(i)));
-                Cell::Str(self.strs.len() as u32 - 1)
-            }
-            other => other,
+            other => copy_atomic(self.store, other, &mut self.bigs, &mut self.strs),
         }
     }
 
@@ -250,27 +243,8 @@ impl<'a, S: Store> Compiler<'a, S> {
         while let Some((d, c)) = work.pop() {
             let c = self.store.deref(c);
             let out = match c {
-                Cell::Cmp(a) => {
-                    let (f, ar) = match self.store.cell(a) {
-                        Cell::Fun(f, ar) => (f, ar),
-                        _ => (atoms::EMPTY, 0),
-                    };
-                    let base = self.cells.len() as u32;
-                    self.cells.push(Cell::Fun(f, ar));
-                    self.cells
-                        .extend(std::iter::repeat_n(Cell::Atom(atoms::NIL), ar as usize));
-                    for k in (0..ar).rev() {
-                        work.push((base + 1 + k, self.store.cell(a + 1 + k)));
-                    }
-                    Cell::Cmp(base)
-                }
-                Cell::Lst(a) => {
-                    let base = self.cells.len() as u32;
-                    self.cells.push(Cell::Atom(atoms::NIL));
-                    self.cells.push(Cell::Atom(atoms::NIL));
-                    work.push((base + 1, self.store.cell(a + 1)));
-                    work.push((base, self.store.cell(a)));
-                    Cell::Lst(base)
+                Cell::Cmp(_) | Cell::Lst(_) => {
+                    push_block(self.store, c, &mut self.cells, &mut work)
                 }
                 other => self.leaf(other),
             };
@@ -405,15 +379,22 @@ impl<'a, S: Store> Compiler<'a, S> {
                 };
                 let l_else = self.new_label();
                 let l_end = self.new_label();
+                // An if-then-else first keeps the choicepoint height in a
+                // hidden variable: the condition's success cuts back to it,
+                // the alternative included (`*->` soft-cuts it instead).
+                let ite = ite.map(|(soft, c, t)| (soft, c, t, self.hidden_var()));
+                if let Some((.., v)) = ite {
+                    self.body.push(Instr::MarkCp(v));
+                }
+                // Both forms: the alternative runs the else branch, the
+                // first branch jumps over it (tasks run last pushed first).
+                self.body.push(Instr::Alt(l_else));
+                tasks.push(Task::Label(l_end));
+                tasks.push(Task::Goal(rhs, cut));
+                tasks.push(Task::Label(l_else));
+                tasks.push(Task::Emit(Instr::Jump(l_end)));
                 match ite {
-                    Some((soft, c, t)) => {
-                        let v = self.hidden_var();
-                        self.body.push(Instr::MarkCp(v));
-                        self.body.push(Instr::Alt(l_else));
-                        tasks.push(Task::Label(l_end));
-                        tasks.push(Task::Goal(rhs, cut));
-                        tasks.push(Task::Label(l_else));
-                        tasks.push(Task::Emit(Instr::Jump(l_end)));
+                    Some((soft, c, t, v)) => {
                         tasks.push(Task::Goal(t, cut));
                         tasks.push(Task::Emit(if soft {
                             Instr::SoftCut(v)
@@ -422,14 +403,7 @@ impl<'a, S: Store> Compiler<'a, S> {
                         }));
                         tasks.push(Task::Goal(c, CutTarget::Var(v, 1)));
                     }
-                    None => {
-                        self.body.push(Instr::Alt(l_else));
-                        tasks.push(Task::Label(l_end));
-                        tasks.push(Task::Goal(rhs, cut));
-                        tasks.push(Task::Label(l_else));
-                        tasks.push(Task::Emit(Instr::Jump(l_end)));
-                        tasks.push(Task::Goal(lhs, cut));
-                    }
+                    None => tasks.push(Task::Goal(lhs, cut)),
                 }
             }
             ("->", 2) | ("*->", 2) => {

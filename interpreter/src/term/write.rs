@@ -522,6 +522,41 @@ enum Task {
     ListTail { tail: Cell, depth: usize },
 }
 
+impl Task {
+    /// Write `cell`, a subterm one level below `depth`, as an argument or a
+    /// list element (priority 999: a comma in it is bracketed).
+    fn arg(cell: Cell, depth: usize) -> Task {
+        Task::Term {
+            cell,
+            prec: 999,
+            depth: depth + 1,
+            op_arg: false,
+        }
+    }
+
+    /// Write `cell`, a subterm one level below `depth`, between brackets
+    /// of its own (priority 1200).
+    fn bracketed(cell: Cell, depth: usize) -> Task {
+        Task::Term {
+            cell,
+            prec: 1200,
+            depth: depth + 1,
+            op_arg: false,
+        }
+    }
+
+    /// Write `cell`, an operand one level below `depth`, in a context of
+    /// priority `prec`.
+    fn operand(cell: Cell, prec: u32, depth: usize) -> Task {
+        Task::Term {
+            cell,
+            prec,
+            depth: depth + 1,
+            op_arg: true,
+        }
+    }
+}
+
 struct Writer<'w, 'o, S: Store> {
     store: &'w S,
     opts: &'w WriteOptions<'w>,
@@ -783,12 +818,7 @@ impl<S: Store> Writer<'_, '_, S> {
         if self.opts.brace_terms && f == atoms::CURLY && n == 1 {
             self.out.put_token("{");
             stack.push(Task::Char('}'));
-            stack.push(Task::Term {
-                cell: arg(0),
-                prec: 1200,
-                depth: depth + 1,
-                op_arg: false,
-            });
+            stack.push(Task::bracketed(arg(0), depth));
             return;
         }
 
@@ -801,31 +831,16 @@ impl<S: Store> Writer<'_, '_, S> {
                 }
                 self.out.put_char('(');
                 stack.push(Task::Char(')'));
-                stack.push(Task::Term {
-                    cell: tail,
-                    prec: 999,
-                    depth: depth + 1,
-                    op_arg: false,
-                });
+                stack.push(Task::arg(tail, depth));
                 stack.push(Task::Comma);
-                stack.push(Task::Term {
-                    cell: head,
-                    prec: 999,
-                    depth: depth + 1,
-                    op_arg: false,
-                });
+                stack.push(Task::arg(head, depth));
             } else {
                 self.out.put_char('[');
                 stack.push(Task::ListTail {
                     tail,
                     depth: depth + 1,
                 });
-                stack.push(Task::Term {
-                    cell: head,
-                    prec: 999,
-                    depth: depth + 1,
-                    op_arg: false,
-                });
+                stack.push(Task::arg(head, depth));
             }
             return;
         }
@@ -833,10 +848,8 @@ impl<S: Store> Writer<'_, '_, S> {
         if !self.opts.ignore_ops {
             if n == 1 {
                 if let Some(def) = self.ops.prefix(f) {
-                    let embrace = def.priority > prec;
-                    if embrace {
-                        self.out.open_brace();
-                        stack.push(Task::Char(')'));
+                    if def.priority > prec {
+                        self.embrace(stack);
                     }
                     self.atom(f);
                     self.out.flags |= PREFIX_OP;
@@ -854,29 +867,16 @@ impl<S: Store> Writer<'_, '_, S> {
                     {
                         // `- (1)`, `- (1^2)`, `- (a^2)` (conformity #135,
                         // #183, #260).
-                        self.out.open_brace();
-                        stack.push(Task::Char(')'));
-                        stack.push(Task::Term {
-                            cell: arg(0),
-                            prec: 1200,
-                            depth: depth + 1,
-                            op_arg: false,
-                        });
+                        self.embrace(stack);
+                        stack.push(Task::bracketed(arg(0), depth));
                         return;
                     }
-                    stack.push(Task::Term {
-                        cell: arg(0),
-                        prec: argp,
-                        depth: depth + 1,
-                        op_arg: true,
-                    });
+                    stack.push(Task::operand(arg(0), argp, depth));
                     return;
                 }
                 if let Some(def) = self.ops.postfix(f) {
-                    let embrace = def.priority > prec;
-                    if embrace {
-                        self.out.open_brace();
-                        stack.push(Task::Char(')'));
+                    if def.priority > prec {
+                        self.embrace(stack);
                     }
                     stack.push(Task::Postfix(f));
                     let (left, _) = def.typ.arg_priorities(def.priority);
@@ -888,18 +888,11 @@ impl<S: Store> Writer<'_, '_, S> {
                 // `writeq` writes `'|'(a, b)` canonically so that it reads
                 // back (SWI-Prolog, which reads `'|'/2`, writes `a|b`).
                 if let Some(def) = self.ops.infix(f) {
-                    let embrace = def.priority > prec;
-                    if embrace {
-                        self.out.open_brace();
-                        stack.push(Task::Char(')'));
+                    if def.priority > prec {
+                        self.embrace(stack);
                     }
                     let (left, right) = def.typ.arg_priorities(def.priority);
-                    stack.push(Task::Term {
-                        cell: arg(1),
-                        prec: right,
-                        depth: depth + 1,
-                        op_arg: true,
-                    });
+                    stack.push(Task::operand(arg(1), right, depth));
                     stack.push(Task::Infix(f));
                     self.push_left_operand(arg(0), left, def.priority, depth, stack);
                     return;
@@ -923,6 +916,14 @@ impl<S: Store> Writer<'_, '_, S> {
         });
     }
 
+    /// Open a bracket now and push its closing one, to come after the tasks
+    /// pushed next: around an operator term whose priority is above its
+    /// context's, or a sign's operand that `iso` brackets.
+    fn embrace(&mut self, stack: &mut Vec<Task>) {
+        self.out.open_brace();
+        stack.push(Task::Char(')'));
+    }
+
     /// Push the left operand `l` of an infix or postfix operator of priority
     /// `p` (context priority `left`). It is bracketed when, written bare, the
     /// operator would be read into it: when an operator term on its right
@@ -938,21 +939,11 @@ impl<S: Store> Writer<'_, '_, S> {
     ) {
         if self.right_spine_open(l, left, p) {
             stack.push(Task::Char(')'));
-            stack.push(Task::Term {
-                cell: l,
-                prec: 1200,
-                depth: depth + 1,
-                op_arg: false,
-            });
+            stack.push(Task::bracketed(l, depth));
             stack.push(Task::OpenBrace);
             return;
         }
-        stack.push(Task::Term {
-            cell: l,
-            prec: left,
-            depth: depth + 1,
-            op_arg: true,
-        });
+        stack.push(Task::operand(l, left, depth));
     }
 
     /// Does some operator term on the right spine of `t` (written in a
@@ -1034,22 +1025,12 @@ impl<S: Store> Writer<'_, '_, S> {
                     tail: rest,
                     depth: depth + 1,
                 });
-                stack.push(Task::Term {
-                    cell: head,
-                    prec: 999,
-                    depth: depth + 1,
-                    op_arg: false,
-                });
+                stack.push(Task::arg(head, depth));
             }
             None => {
                 self.out.put_char('|');
                 stack.push(Task::Char(']'));
-                stack.push(Task::Term {
-                    cell: t,
-                    prec: 999,
-                    depth: depth + 1,
-                    op_arg: false,
-                });
+                stack.push(Task::arg(t, depth));
             }
         }
     }
@@ -1060,32 +1041,11 @@ mod tests {
     //! Expected texts are SWI-Prolog 9.0.4's output for the same terms.
 
     use super::*;
+    use crate::term::test_terms::{flat, l, lt, nested, T, T::*};
     use crate::term::FlatTerm;
-    use num_bigint::BigInt;
-    use std::sync::Arc;
-
-    /// A term description that builds into a flat term.
-    #[derive(Clone)]
-    enum T {
-        A(&'static str),
-        I(i64),
-        F(f64),
-        S(&'static str),
-        V(u32),
-        B(&'static str),
-        C(&'static str, Vec<T>),
-        L(Vec<T>, Box<T>),
-    }
-    use T::*;
 
     fn c(f: &'static str, args: Vec<T>) -> T {
         C(f, args)
-    }
-    fn l(items: Vec<T>) -> T {
-        L(items, Box::new(A("[]")))
-    }
-    fn lt(items: Vec<T>, tail: T) -> T {
-        L(items, Box::new(tail))
     }
     fn op2(f: &'static str, a: T, b: T) -> T {
         C(f, vec![a, b])
@@ -1094,63 +1054,16 @@ mod tests {
         C(f, vec![a])
     }
 
-    /// Build `t` into `ft`, returning its cell (recursive: test terms are
-    /// small).
-    fn build(ft: &mut FlatTerm, t: &T) -> Cell {
-        match t {
-            A(s) => Cell::Atom(Atom::new(s)),
-            I(i) => Cell::Int(*i),
-            F(f) => Cell::Flt(*f),
-            S(s) => {
-                ft.strs.push(Arc::from(*s));
-                Cell::Str(ft.strs.len() as u32 - 1)
-            }
-            V(n) => {
-                ft.nvars = ft.nvars.max(n + 1);
-                Cell::Ref(*n)
-            }
-            B(s) => {
-                ft.bigs
-                    .push(Arc::new(s.parse::<BigInt>().expect("big literal")));
-                Cell::Big(ft.bigs.len() as u32 - 1)
-            }
-            C(f, args) => {
-                let cells: Vec<Cell> = args.iter().map(|a| build(ft, a)).collect();
-                let at = ft.cells.len() as u32;
-                ft.cells.push(Cell::Fun(Atom::new(f), cells.len() as u32));
-                ft.cells.extend(cells);
-                Cell::Cmp(at)
-            }
-            L(items, tail) => {
-                let mut acc = build(ft, tail);
-                for it in items.iter().rev() {
-                    let h = build(ft, it);
-                    let at = ft.cells.len() as u32;
-                    ft.cells.push(h);
-                    ft.cells.push(acc);
-                    acc = Cell::Lst(at);
-                }
-                acc
-            }
-        }
-    }
-
-    fn flat(t: &T) -> FlatTerm {
-        let mut ft = FlatTerm {
-            cells: vec![Cell::Atom(atoms::NIL)],
-            ..Default::default()
-        };
-        let root = build(&mut ft, t);
-        ft.cells[0] = root;
-        ft
+    /// `ft` written with `opts` under the default operators.
+    fn written(ft: &FlatTerm, opts: &WriteOptions) -> String {
+        let ops = OpTable::with_defaults();
+        let mut s = String::new();
+        write_term(ft, ft.root(), opts, &ops, &mut s);
+        s
     }
 
     fn with(t: &T, opts: &WriteOptions) -> String {
-        let ft = flat(t);
-        let ops = OpTable::with_defaults();
-        let mut s = String::new();
-        write_term(&ft, ft.root(), opts, &ops, &mut s);
-        s
+        written(&flat(t), opts)
     }
     fn wq(t: &T) -> String {
         with(t, &WriteOptions::writeq())
@@ -1639,19 +1552,10 @@ mod tests {
     #[test]
     fn long_list_does_not_overflow() {
         on_small_stack(|| {
-            let mut ft = FlatTerm::default();
-            ft.cells.push(Cell::Atom(atoms::NIL));
-            let mut acc = Cell::Atom(atoms::NIL);
-            for i in (0..BIG).rev() {
-                let at = ft.cells.len() as u32;
-                ft.cells.push(Cell::Int(i as i64 % 10));
-                ft.cells.push(acc);
-                acc = Cell::Lst(at);
-            }
-            ft.cells[0] = acc;
-            let mut s = String::new();
-            let ops = OpTable::with_defaults();
-            write_term(&ft, ft.root(), &WriteOptions::writeq(), &ops, &mut s);
+            let ft = nested(BIG, Cell::Atom(atoms::NIL), |k, tail| {
+                vec![Cell::Int(k as i64 % 10), tail]
+            });
+            let s = written(&ft, &WriteOptions::writeq());
             assert_eq!(s.len(), 2 * BIG as usize + 1);
             assert!(s.starts_with("[0,1,2,"));
             assert!(s.ends_with(",8,9]"));
@@ -1661,41 +1565,20 @@ mod tests {
     #[test]
     fn deep_compound_does_not_overflow() {
         on_small_stack(|| {
-            let mut ft = FlatTerm::default();
-            ft.cells.push(Cell::Atom(atoms::NIL));
             let f = Atom::new("f");
-            let mut acc = Cell::Atom(Atom::new("a"));
-            for _ in 0..BIG {
-                let at = ft.cells.len() as u32;
-                ft.cells.push(Cell::Fun(f, 1));
-                ft.cells.push(acc);
-                acc = Cell::Cmp(at);
-            }
-            ft.cells[0] = acc;
-            let ops = OpTable::with_defaults();
-            let mut s = String::new();
-            write_term(&ft, ft.root(), &WriteOptions::writeq(), &ops, &mut s);
+            let a = Cell::Atom(Atom::new("a"));
+            let ft = nested(BIG, a, |_, arg| vec![Cell::Fun(f, 1), arg]);
+            let s = written(&ft, &WriteOptions::writeq());
             assert_eq!(s.len(), 3 * BIG as usize + 1);
             assert!(s.starts_with("f(f(f("));
             assert_eq!(&s[2 * BIG as usize - 2..2 * BIG as usize + 3], "f(a))");
             assert!(s.ends_with(")))"));
             // Canonical naming scans the term too.
-            let mut s = String::new();
-            write_term(&ft, ft.root(), &WriteOptions::canonical(), &ops, &mut s);
+            let s = written(&ft, &WriteOptions::canonical());
             assert_eq!(s.len(), 3 * BIG as usize + 1);
             // And a deep prefix-operator chain.
-            let mut ft = FlatTerm::default();
-            ft.cells.push(Cell::Atom(atoms::NIL));
-            let mut acc = Cell::Atom(Atom::new("a"));
-            for _ in 0..BIG {
-                let at = ft.cells.len() as u32;
-                ft.cells.push(Cell::Fun(atoms::MINUS, 1));
-                ft.cells.push(acc);
-                acc = Cell::Cmp(at);
-            }
-            ft.cells[0] = acc;
-            let mut s = String::new();
-            write_term(&ft, ft.root(), &WriteOptions::writeq(), &ops, &mut s);
+            let ft = nested(BIG, a, |_, arg| vec![Cell::Fun(atoms::MINUS, 1), arg]);
+            let s = written(&ft, &WriteOptions::writeq());
             assert!(s.starts_with("- - -"));
             assert!(s.ends_with("- -a"));
         });
@@ -1705,41 +1588,21 @@ mod tests {
     fn long_operator_chain_does_not_overflow() {
         on_small_stack(|| {
             // a :- b0, b1, ..., right-nested, and a left-nested sum.
-            let mut ft = FlatTerm::default();
-            ft.cells.push(Cell::Atom(atoms::NIL));
             let b = Cell::Atom(Atom::new("b"));
-            let mut acc = b;
-            for _ in 0..BIG {
-                let at = ft.cells.len() as u32;
-                ft.cells.push(Cell::Fun(atoms::COMMA, 2));
-                ft.cells.push(b);
-                ft.cells.push(acc);
-                acc = Cell::Cmp(at);
-            }
+            let mut ft = nested(BIG, b, |_, rest| vec![Cell::Fun(atoms::COMMA, 2), b, rest]);
             let at = ft.cells.len() as u32;
+            let body = ft.cells[0];
             ft.cells.push(Cell::Fun(atoms::NECK, 2));
             ft.cells.push(Cell::Atom(Atom::new("a")));
-            ft.cells.push(acc);
+            ft.cells.push(body);
             ft.cells[0] = Cell::Cmp(at);
-            let ops = OpTable::with_defaults();
-            let mut s = String::new();
-            write_term(&ft, ft.root(), &WriteOptions::writeq(), &ops, &mut s);
+            let s = written(&ft, &WriteOptions::writeq());
             assert_eq!(s.len(), 3 + 2 * BIG as usize + 1);
             assert!(s.starts_with("a:-b,b,b"));
 
-            let mut ft = FlatTerm::default();
-            ft.cells.push(Cell::Atom(atoms::NIL));
-            let mut acc = Cell::Int(1);
-            for _ in 0..BIG {
-                let at = ft.cells.len() as u32;
-                ft.cells.push(Cell::Fun(atoms::PLUS, 2));
-                ft.cells.push(acc);
-                ft.cells.push(Cell::Int(1));
-                acc = Cell::Cmp(at);
-            }
-            ft.cells[0] = acc;
-            let mut s = String::new();
-            write_term(&ft, ft.root(), &WriteOptions::writeq(), &ops, &mut s);
+            let one = Cell::Int(1);
+            let ft = nested(BIG, one, |_, sum| vec![Cell::Fun(atoms::PLUS, 2), sum, one]);
+            let s = written(&ft, &WriteOptions::writeq());
             assert_eq!(s.len(), 2 * BIG as usize + 1);
             assert!(s.starts_with("1+1+1"));
         });
