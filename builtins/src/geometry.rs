@@ -220,18 +220,12 @@ mod tests {
         for k in 0..n {
             let s = 0.05 + 0.2 * rnd();
             let p = Pose::from_xyz_rpy([rnd(), rnd(), rnd()], [0.0, 0.0, 3.0 * rnd()]);
-            w.push_object(crate::world::objects::Object {
-                name: envision_interpreter::Atom::new(&format!("b{k}")),
-                otype: envision_interpreter::Atom::new("box"),
-                geometry: std::sync::Arc::new(boxg(s, s, s)),
-                shape: std::sync::Arc::new(envision_interpreter::FlatTerm::default()),
-                pose: p,
-                is_static: false,
-                mass: 1.0,
-                friction: 0.5,
-                color: [0.5; 3],
-                attached: None,
-            });
+            w.push_object(crate::world::objects::Object::new(
+                envision_interpreter::Atom::new(&format!("b{k}")),
+                envision_interpreter::Atom::new("box"),
+                std::sync::Arc::new(boxg(s, s, s)),
+                p,
+            ));
         }
         w
     }

@@ -240,16 +240,12 @@ fn spawn(m: &mut Machine, args: &[Cell], opts: Cell) -> PResult<bool> {
     };
     let shape = Arc::new(copy::flat_of(&m.heap, args[2]));
     let obj = Object {
-        name,
-        otype,
-        geometry: Arc::new(Geometry::new(vec![part])),
         shape,
-        pose,
         is_static: o.is_static,
         mass: o.mass,
         friction: o.friction,
         color: o.color,
-        attached: None,
+        ..Object::new(name, otype, Arc::new(Geometry::new(vec![part])), pose)
     };
     ws(m).worlds[cur].push_object(obj);
     Ok(true)
@@ -375,25 +371,7 @@ fn place(m: &mut Machine, args: &[Cell], trail: bool) -> PResult<bool> {
             }
             ws(m).worlds[cur].set_object_pose(i, p);
         }
-        Target::Model(k) => {
-            let md = ws(m).worlds[cur].model_mut(k);
-            let name = md.name;
-            let old = md.base;
-            md.base = p;
-            md.update();
-            if !trail {
-                return Ok(true);
-            }
-            m.push_undo(Box::new(move |m: &mut Machine| {
-                if let Some(w) = m.ext::<WorldState>().worlds.get_mut(cur) {
-                    if let Some(k) = w.find_model(name) {
-                        let md = w.model_mut(k);
-                        md.base = old;
-                        md.update();
-                    }
-                }
-            }));
-        }
+        Target::Model(k) => change_model(m, cur, k, trail, p, |md| Some(&mut md.base)),
         Target::Link(..) => return Err(link_denied(m, "modify", args[0])),
     }
     Ok(true)
@@ -490,27 +468,43 @@ fn move_joint(m: &mut Machine, args: &[Cell], trail: bool) -> PResult<bool> {
             .compound(atoms::DOMAIN_ERROR, &[lim, m.deref(args[2])]);
         return Err(terms::custom_error(m, f));
     }
+    change_model(m, cur, k, trail, v, move |md| md.joints.get_mut(ji));
+    Ok(true)
+}
+
+/// Put `value` into the `slot` of model `k` of world `cur` (its base, one
+/// joint) and update its link poses; with `trail`, the old value goes back
+/// on backtracking, into the slot of the model found again by name (it may
+/// have been replaced since; a slot that is gone is left alone).
+fn change_model<T: Copy + Send + 'static>(
+    m: &mut Machine,
+    cur: usize,
+    k: usize,
+    trail: bool,
+    value: T,
+    slot: impl Fn(&mut Model) -> Option<&mut T> + Send + 'static,
+) {
     let md = ws(m).worlds[cur].model_mut(k);
     let name = md.name;
-    let old = md.joints[ji];
-    md.joints[ji] = v;
+    let Some(s) = slot(md) else {
+        return;
+    };
+    let old = std::mem::replace(s, value);
     md.update();
     if !trail {
-        return Ok(true);
+        return;
     }
     m.push_undo(Box::new(move |m: &mut Machine| {
         if let Some(w) = m.ext::<WorldState>().worlds.get_mut(cur) {
-            // By name and checked: the model may have been replaced since.
             if let Some(k) = w.find_model(name) {
                 let md = w.model_mut(k);
-                if let Some(j) = md.joints.get_mut(ji) {
-                    *j = old;
+                if let Some(s) = slot(md) {
+                    *s = old;
                     md.update();
                 }
             }
         }
     }));
-    Ok(true)
 }
 
 /// `assert_joint_state(+Model, +Joint, +Value)`: backtrackable; a value

@@ -385,23 +385,21 @@ mod tests {
     use super::*;
     use crate::world::objects::Object;
     use crate::world::shapes::{primitive_part, Geometry, ShapeSpec};
-    use envision_interpreter::{Atom, FlatTerm};
+    use envision_interpreter::Atom;
     use std::sync::Arc;
 
     fn obj(name: &str, spec: ShapeSpec, z: f64, is_static: bool) -> Object {
+        let part = primitive_part(&spec, &Pose::IDENTITY).unwrap();
         Object {
-            name: Atom::new(name),
-            otype: Atom::new("thing"),
-            geometry: Arc::new(Geometry::new(vec![
-                primitive_part(&spec, &Pose::IDENTITY).unwrap()
-            ])),
-            shape: Arc::new(FlatTerm::default()),
-            pose: Pose::from_xyz(0.0, 0.0, z),
             is_static,
             mass: 0.2,
             friction: 0.6,
-            color: [0.5; 3],
-            attached: None,
+            ..Object::new(
+                Atom::new(name),
+                Atom::new("thing"),
+                Arc::new(Geometry::new(vec![part])),
+                Pose::from_xyz(0.0, 0.0, z),
+            )
         }
     }
 

@@ -173,9 +173,7 @@ pub fn move_tool(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
         let d = if in_tool { now.q * delta } else { delta };
         let target = Pose::new(now.t + d, now.q);
         let rng = m.ext::<Rng>();
-        let Some(q) =
-            reach::solve_checked(&a.chain, &base, &target, &q0, &reach::ik_options(), rng)
-        else {
+        let Some(q) = reach::solve_checked(&a.chain, &base, &target, &q0, rng) else {
             return Ok(None);
         };
         Ok(Some(joint_pairs(m, w, r, &a.chain, &q)))

@@ -158,20 +158,13 @@ mod tests {
 
     fn world_with(spec: ShapeSpec, pose: Pose) -> World {
         let mut w = World::default();
-        w.push_object(Object {
-            name: Atom::new("o"),
-            otype: Atom::new("t"),
-            geometry: Arc::new(Geometry::new(vec![
-                primitive_part(&spec, &Pose::IDENTITY).unwrap()
-            ])),
-            shape: Arc::new(envision_interpreter::FlatTerm::default()),
+        let part = primitive_part(&spec, &Pose::IDENTITY).unwrap();
+        w.push_object(Object::new(
+            Atom::new("o"),
+            Atom::new("t"),
+            Arc::new(Geometry::new(vec![part])),
             pose,
-            is_static: false,
-            mass: 1.0,
-            friction: 0.5,
-            color: [0.5; 3],
-            attached: None,
-        });
+        ));
         w
     }
 

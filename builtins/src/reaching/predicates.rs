@@ -386,13 +386,21 @@ fn blocking(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
         let gs = grasps_of(m, w, o, &pred)?;
         // A function of the world: the search draws from a generator
         // seeded by the question, and an answer is remembered.
-        let key = reach::blocking_key(w, r, o, &arms, &gs, tol);
+        let q = reach::Blocking {
+            w,
+            robot: r,
+            obj: o,
+            arms: &arms,
+            grasps: &gs,
+            tol,
+        };
+        let key = q.key();
         let known = m.ext::<BlockingAnswers>().get(&key.bits);
         let found = match known {
             Some(a) => a,
             None => {
                 let mut rng = Rng::seeded(key.seed);
-                let a = reach::blockers(w, r, o, &arms, &gs, tol, &mut rng);
+                let a = q.blockers(&mut rng);
                 m.ext::<BlockingAnswers>()
                     .put(key.bits, key.held, a.clone());
                 a
@@ -416,7 +424,7 @@ fn blocking(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
 }
 
 /// The last answers of `blocking/4` per engine, most recently used last
-/// (exact: equal keys have equal answers, [`reach::blocking_key`]);
+/// (exact: equal keys have equal answers, [`reach::Blocking::key`]);
 /// projection asks it in event after event where the robot's arms, the
 /// object and everything around them are where they were.
 #[derive(Default)]

@@ -91,16 +91,16 @@ pub fn ik_options() -> IkOptions {
     }
 }
 
-/// An IK solution for `target` seeded from `seed`, checked by FK.
+/// An IK solution for `target` seeded from `seed` with the reaching
+/// options ([`ik_options`]), checked by FK.
 pub fn solve_checked(
     chain: &Chain,
     base_world: &Pose,
     target: &Pose,
     seed: &[f64],
-    opts: &IkOptions,
     rng: &mut Rng,
 ) -> Option<Vec<f64>> {
-    let s = ik::solve(chain, base_world, target, seed, opts, rng)?;
+    let s = ik::solve(chain, base_world, target, seed, &ik_options(), rng)?;
     close_enough(chain, base_world, target, &s.q).then_some(s.q)
 }
 
@@ -124,15 +124,14 @@ pub fn arm_reaches(
     let base_world = arm.chain.base_pose(md);
     let seed = arm.chain.read(md);
     let frame = grasps::grasp_frame(w, obj, md.base.t);
-    let opts = ik_options();
     let mut out = Vec::new();
     for (gi, g) in grasps.iter().enumerate() {
         let (gp, pp) = grasps::world_grasp(&frame, g);
-        let Some(q) = solve_checked(&arm.chain, &base_world, &gp, &seed, &opts, rng) else {
+        let Some(q) = solve_checked(&arm.chain, &base_world, &gp, &seed, rng) else {
             continue;
         };
         let pre_q = if pre {
-            solve_checked(&arm.chain, &base_world, &pp, &q, &opts, rng)
+            solve_checked(&arm.chain, &base_world, &pp, &q, rng)
         } else {
             None
         };
@@ -333,97 +332,119 @@ pub fn collisions_with(
     out
 }
 
-/// What [`blockers`]'s answer depends on, as bits: the robot's base and
-/// the joints that move its arms or what they hang from (not its head),
-/// the arms' chains, the grasps, the tolerance, the object, and every
-/// other body (its pose, its geometry by address, what holds it). Two
-/// questions with equal keys have the same answer when the search draws
-/// its random numbers from a generator seeded by the question (the key
-/// without the addresses, [`BlockingKey::seed`], so that the same question
-/// in another engine or run, where the geometries live elsewhere, draws
-/// the same numbers): that makes `blocking/4` a function of the world, as
-/// `visible/3` is, and lets an engine remember its answers. The
-/// geometries come back too: whoever keeps the key keeps them alive, so
-/// that their addresses are not reused while it is kept.
-pub fn blocking_key(
-    w: &World,
-    robot: usize,
-    obj: usize,
-    arms: &[Arm],
-    grasps: &[Grasp],
-    tol: f64,
-) -> BlockingKey {
-    let md = &w.models[robot];
-    let def = &md.def;
-    let pose = |p: &Pose| [p.t.x, p.t.y, p.t.z, p.q.x, p.q.y, p.q.z, p.q.w].map(f64::to_bits);
-    let mut k: Vec<u64> = Vec::with_capacity(256);
-    let mut held = Vec::new();
-    let mut addresses = Vec::new();
-    k.push(robot as u64);
-    k.push(obj as u64);
-    k.push(tol.to_bits());
-    k.extend(pose(&md.base));
-    // The links whose poses the arms' questions read: each arm's links,
-    // and every ancestor of its chain's base (the torso under the arm).
-    let mut parent_joint = vec![usize::MAX; def.links.len()];
-    for (j, jd) in def.joints.iter().enumerate() {
-        parent_joint[jd.child] = j;
-    }
-    let mut relevant = vec![false; def.joints.len()];
-    for a in arms {
-        k.push(a.chain.digest());
-        let mut l = a.chain.base_link;
-        while let Some(&j) = parent_joint.get(l).filter(|&&j| j != usize::MAX) {
-            relevant[j] = true;
-            l = def.joints[j].parent;
+/// A `blocking` question: what the arms of `robot` run into in `w` in
+/// their reaching configurations for object `obj`, with `grasps`, counting
+/// penetrations deeper than `tol`.
+#[derive(Clone, Copy)]
+pub struct Blocking<'a> {
+    /// The world asked about.
+    pub w: &'a World,
+    /// The robot (a model index).
+    pub robot: usize,
+    /// The object (an object index).
+    pub obj: usize,
+    /// The robot's arms.
+    pub arms: &'a [Arm],
+    /// The object's grasps.
+    pub grasps: &'a [Grasp],
+    /// Penetration depth below which bodies only touch, metres.
+    pub tol: f64,
+}
+
+impl Blocking<'_> {
+    /// What [`Blocking::blockers`]'s answer depends on, as bits: the robot's base and
+    /// the joints that move its arms or what they hang from (not its head),
+    /// the arms' chains, the grasps, the tolerance, the object, and every
+    /// other body (its pose, its geometry by address, what holds it). Two
+    /// questions with equal keys have the same answer when the search draws
+    /// its random numbers from a generator seeded by the question (the key
+    /// without the addresses, [`BlockingKey::seed`], so that the same question
+    /// in another engine or run, where the geometries live elsewhere, draws
+    /// the same numbers): that makes `blocking/4` a function of the world, as
+    /// `visible/3` is, and lets an engine remember its answers. The
+    /// geometries come back too: whoever keeps the key keeps them alive, so
+    /// that their addresses are not reused while it is kept.
+    pub fn key(&self) -> BlockingKey {
+        let (w, robot, obj, arms, grasps, tol) = (
+            self.w,
+            self.robot,
+            self.obj,
+            self.arms,
+            self.grasps,
+            self.tol,
+        );
+        let md = &w.models[robot];
+        let def = &md.def;
+        let pose = |p: &Pose| [p.t.x, p.t.y, p.t.z, p.q.x, p.q.y, p.q.z, p.q.w].map(f64::to_bits);
+        let mut k: Vec<u64> = Vec::with_capacity(256);
+        let mut held = Vec::new();
+        let mut addresses = Vec::new();
+        k.push(robot as u64);
+        k.push(obj as u64);
+        k.push(tol.to_bits());
+        k.extend(pose(&md.base));
+        // The links whose poses the arms' questions read: each arm's links,
+        // and every ancestor of its chain's base (the torso under the arm).
+        let mut parent_joint = vec![usize::MAX; def.links.len()];
+        for (j, jd) in def.joints.iter().enumerate() {
+            parent_joint[jd.child] = j;
         }
-        for l in arm_links(def, &a.chain) {
-            if let Some(&j) = parent_joint.get(l).filter(|&&j| j != usize::MAX) {
+        let mut relevant = vec![false; def.joints.len()];
+        for a in arms {
+            k.push(a.chain.digest());
+            let mut l = a.chain.base_link;
+            while let Some(&j) = parent_joint.get(l).filter(|&&j| j != usize::MAX) {
                 relevant[j] = true;
+                l = def.joints[j].parent;
+            }
+            for l in arm_links(def, &a.chain) {
+                if let Some(&j) = parent_joint.get(l).filter(|&&j| j != usize::MAX) {
+                    relevant[j] = true;
+                }
             }
         }
-    }
-    for (j, &on) in relevant.iter().enumerate() {
-        if on {
-            k.push(j as u64);
-            k.push(md.joints.get(j).copied().unwrap_or(0.0).to_bits());
-        }
-    }
-    for g in grasps {
-        k.push(atom_bits(g.name));
-        k.extend(pose(&g.pose));
-        k.push(g.pre_offset.to_bits());
-    }
-    for b in w.bodies() {
-        if w.body_model(b) == Some(robot) {
-            continue;
-        }
-        match b {
-            BodyId::Object(i) => {
-                let o = &w.objects[i];
-                k.push(i as u64);
-                k.push(o.attached.map_or(0, |a| atom_bits(a.model)));
-            }
-            BodyId::Link(m, l) => {
-                k.push(((m as u64) << 32) | l as u64);
+        for (j, &on) in relevant.iter().enumerate() {
+            if on {
+                k.push(j as u64);
+                k.push(md.joints.get(j).copied().unwrap_or(0.0).to_bits());
             }
         }
-        k.extend(pose(&w.body_pose(b)));
-        if let Some(g) = w.body_geometry(b) {
-            addresses.push(std::sync::Arc::as_ptr(g) as u64);
-            held.push(g.clone());
+        for g in grasps {
+            k.push(atom_bits(g.name));
+            k.extend(pose(&g.pose));
+            k.push(g.pre_offset.to_bits());
         }
-    }
-    let seed = fnv(&k);
-    k.extend(addresses);
-    BlockingKey {
-        bits: k,
-        seed,
-        held,
+        for b in w.bodies() {
+            if w.body_model(b) == Some(robot) {
+                continue;
+            }
+            match b {
+                BodyId::Object(i) => {
+                    let o = &w.objects[i];
+                    k.push(i as u64);
+                    k.push(o.attached.map_or(0, |a| atom_bits(a.model)));
+                }
+                BodyId::Link(m, l) => {
+                    k.push(((m as u64) << 32) | l as u64);
+                }
+            }
+            k.extend(pose(&w.body_pose(b)));
+            if let Some(g) = w.body_geometry(b) {
+                addresses.push(std::sync::Arc::as_ptr(g) as u64);
+                held.push(g.clone());
+            }
+        }
+        let seed = fnv(&k);
+        k.extend(addresses);
+        BlockingKey {
+            bits: k,
+            seed,
+            held,
+        }
     }
 }
 
-/// [`blocking_key`]'s answer.
+/// [`Blocking::key`]'s answer.
 pub struct BlockingKey {
     /// The question as bits, the geometries' addresses last.
     pub bits: Vec<u64>,
@@ -448,42 +469,47 @@ fn fnv(words: &[u64]) -> u64 {
     })
 }
 
-/// `blocking`: every reaching configuration of every arm and grasp (grasp
-/// and pre-grasp), and the union of what the robot then collides with,
-/// less [`excluded`]. `None` when no configuration exists: blocking is a
-/// question about the reaching configurations (CRAM), so without one there
-/// is no answer.
-pub fn blockers(
-    w: &World,
-    robot: usize,
-    obj: usize,
-    arms: &[Arm],
-    grasps: &[Grasp],
-    tol: f64,
-    rng: &mut Rng,
-) -> Option<Vec<BodyId>> {
-    let mut configs = Vec::new();
-    for (k, a) in arms.iter().enumerate() {
-        configs.extend(arm_reaches(w, robot, obj, k, a, grasps, true, false, rng));
-    }
-    if configs.is_empty() {
-        return None;
-    }
-    let except = excluded(w, robot, obj, tol);
-    let obstacles = Obstacles::of(w, robot, &except);
-    let mut out: Vec<BodyId> = Vec::new();
-    for r in &configs {
-        let arm = &arms[r.arm];
-        for q in std::iter::once(&r.q).chain(r.pre_q.as_ref()) {
-            for b in collisions_with(w, &obstacles, robot, arm, q, tol) {
-                if !out.contains(&b) {
-                    out.push(b);
+impl Blocking<'_> {
+    /// `blocking`: every reaching configuration of every arm and grasp (grasp
+    /// and pre-grasp), and the union of what the robot then collides with,
+    /// less [`excluded`]. `None` when no configuration exists: blocking is a
+    /// question about the reaching configurations (CRAM), so without one there
+    /// is no answer.
+    pub fn blockers(&self, rng: &mut Rng) -> Option<Vec<BodyId>> {
+        let (w, robot, obj) = (self.w, self.robot, self.obj);
+        let mut configs = Vec::new();
+        for (k, a) in self.arms.iter().enumerate() {
+            configs.extend(arm_reaches(
+                w,
+                robot,
+                obj,
+                k,
+                a,
+                self.grasps,
+                true,
+                false,
+                rng,
+            ));
+        }
+        if configs.is_empty() {
+            return None;
+        }
+        let except = excluded(w, robot, obj, self.tol);
+        let obstacles = Obstacles::of(w, robot, &except);
+        let mut out: Vec<BodyId> = Vec::new();
+        for r in &configs {
+            let arm = &self.arms[r.arm];
+            for q in std::iter::once(&r.q).chain(r.pre_q.as_ref()) {
+                for b in collisions_with(w, &obstacles, robot, arm, q, self.tol) {
+                    if !out.contains(&b) {
+                        out.push(b);
+                    }
                 }
             }
         }
+        out.sort();
+        Some(out)
     }
-    out.sort();
-    Some(out)
 }
 
 #[cfg(test)]

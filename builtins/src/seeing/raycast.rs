@@ -362,6 +362,20 @@ fn parallel(r: PixelRect) -> bool {
     ((r.x1 - r.x0) as usize) * ((r.y1 - r.y0) as usize) >= 2 * MIN_TASK_PIXELS
 }
 
+/// `row` of every row of `r`, in order: shared out between threads when
+/// the window is big enough ([`parallel`]).
+fn by_rows<T: Send>(r: PixelRect, row: impl Fn(u32) -> T + Sync + Send) -> Vec<T> {
+    if parallel(r) {
+        (r.y0..r.y1)
+            .into_par_iter()
+            .with_min_len(min_rows(r))
+            .map(row)
+            .collect()
+    } else {
+        (r.y0..r.y1).map(row).collect()
+    }
+}
+
 /// The smallest piece of work worth handing to another thread, pixels.
 pub const MIN_TASK_PIXELS: usize = 2048;
 
@@ -468,16 +482,7 @@ impl CpuRenderer {
             }
             (seen, covering)
         };
-        let rows: Vec<(usize, Vec<u32>)> = if parallel(r) {
-            (r.y0..r.y1)
-                .into_par_iter()
-                .with_min_len(min_rows(r))
-                .map(row)
-                .collect()
-        } else {
-            (r.y0..r.y1).map(row).collect()
-        };
-        for (seen, covering) in rows {
+        for (seen, covering) in by_rows(r, row) {
             out.seen += seen;
             for id in covering {
                 out.covering[id as usize] = true;
@@ -565,15 +570,7 @@ impl IdRenderer for CpuRenderer {
                 .filter(|&u| prep.cast(&rays, u, v).is_some())
                 .count()
         };
-        if parallel(r) {
-            (r.y0..r.y1)
-                .into_par_iter()
-                .with_min_len(min_rows(r))
-                .map(row)
-                .sum()
-        } else {
-            (r.y0..r.y1).map(row).sum()
-        }
+        by_rows(r, row).into_iter().sum()
     }
 
     fn target_pixels(

@@ -508,18 +508,12 @@ mod tests {
 
     fn obj(name: &str, spec: ShapeSpec, at: [f64; 3]) -> Object {
         let part = primitive_part(&spec, &Pose::IDENTITY).expect("a primitive");
-        Object {
-            name: Atom::new(name),
-            otype: Atom::new("thing"),
-            geometry: Arc::new(Geometry::new(vec![part])),
-            shape: Arc::new(Default::default()),
-            pose: Pose::from_xyz(at[0], at[1], at[2]),
-            is_static: false,
-            mass: 1.0,
-            friction: 0.5,
-            color: [0.5, 0.5, 0.5],
-            attached: None,
-        }
+        Object::new(
+            Atom::new(name),
+            Atom::new("thing"),
+            Arc::new(Geometry::new(vec![part])),
+            Pose::from_xyz(at[0], at[1], at[2]),
+        )
     }
 
     fn cam_at(eye: [f64; 3], at: [f64; 3]) -> Camera {
@@ -644,24 +638,15 @@ mod tests {
         }
     }
 
-    /// A small pseudo-random generator for scenes (the tests need no
-    /// statistics, only many different cases that repeat).
-    fn lcg(state: &mut u64) -> f64 {
-        *state = state
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (*state >> 11) as f64 / (1u64 << 53) as f64
-    }
-
     #[test]
     fn target_first_casting_gives_the_full_renders_counts() {
-        let mut st = 7u64;
+        let mut st = envision_interpreter::library::system::Rng::seeded(7);
         let mut compared = (0, 0);
         for case in 0..40 {
             let n = 3 + case % 6;
             let objs: Vec<Object> = (0..n)
                 .map(|k| {
-                    let mut r = || lcg(&mut st);
+                    let mut r = || st.float();
                     let at = [1.0 + 2.0 * r(), -0.6 + 1.2 * r(), -0.4 + 0.8 * r()];
                     let spec = match k % 3 {
                         0 => ShapeSpec::Box(0.05 + 0.3 * r(), 0.05 + 0.3 * r(), 0.05 + 0.3 * r()),

@@ -49,6 +49,26 @@ pub struct Object {
     pub attached: Option<Attachment>,
 }
 
+impl Object {
+    /// A free (not static, not attached) object of 1 kg, friction 0.5,
+    /// grey, spawned from no shape term: what tests and generated scenes
+    /// start from, changing the fields they care about.
+    pub fn new(name: Atom, otype: Atom, geometry: Arc<Geometry>, pose: Pose) -> Object {
+        Object {
+            name,
+            otype,
+            geometry,
+            shape: Arc::new(envision_interpreter::FlatTerm::default()),
+            pose,
+            is_static: false,
+            mass: 1.0,
+            friction: 0.5,
+            color: [0.5; 3],
+            attached: None,
+        }
+    }
+}
+
 /// An articulated model placed in a world.
 #[derive(Clone)]
 pub struct Model {
