@@ -117,8 +117,12 @@ with_timeline(TL, G) :-
     ).
 
 '$task_record'(TL, R) :-
-    '$tasks'(TL, L),
-    member(R, L).
+    R = task(Id, _, _, _, _, _, _),
+    (   nonvar(Id)
+    ->  '$task'(TL, Id, R)
+    ;   '$tasks'(TL, L),
+        member(R, L)
+    ).
 
 %% task(?Task)
 % As the next, over the implicit timeline (with_timeline/2).

@@ -11,7 +11,7 @@
 //! backtracking like any Prolog goal's, and no Rust recursion is involved.
 
 use super::export::{term_text, Flaw};
-use super::store::{Status, Timeline};
+use super::store::{Status, Task, Timeline};
 use super::{lock, Recording, Shared, TimelineState};
 use crate::predicates::ctx;
 use crate::terms::{self, num};
@@ -279,28 +279,55 @@ fn put_flat(m: &mut Machine, t: &FlatTerm) -> Cell {
 fn tasks(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     let (_, tl) = timeline_arg(m, args[0])?;
     let tasks = lock(&tl).tasks.clone();
-    let none = Cell::Atom(Atom::new("none"));
-    let mut cells = Vec::with_capacity(tasks.len());
-    for (i, t) in tasks.iter().enumerate() {
-        let id = task_term(m, i);
-        let goal = put_flat(m, &t.goal);
-        let parent = match t.parent {
-            Some(p) => task_term(m, p),
-            None => none,
-        };
-        let end = Cell::Flt(t.end.unwrap_or(t.start));
-        let err = match &t.error {
-            Some(e) => put_flat(m, e),
-            None => none,
-        };
-        let st = Cell::Atom(Atom::new(t.status.name()));
-        cells.push(m.heap.compound(
-            Atom::new("task"),
-            &[id, goal, parent, Cell::Flt(t.start), end, st, err],
-        ));
-    }
+    let cells: Vec<Cell> = (0..tasks.len())
+        .map(|i| task_record(m, &tasks[i], i))
+        .collect();
     let l = m.heap.list(&cells);
     Ok(m.unify(args[1], l))
+}
+
+/// `'$task'(+TL, +Id, -Record)`: the `task/7` record of one task
+/// (`'$task'(N)`), without building the others': `task_goal/2` and its
+/// kin ask about one task at a time, and a flaw asks them once per task of
+/// a loop over the tasks. Fails for an Id that is no task of TL.
+fn one_task(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
+    let (_, tl) = timeline_arg(m, args[0])?;
+    let id = m.deref(args[1]);
+    let Some((f, 1, a)) = m.heap.functor_of(id) else {
+        return Ok(false);
+    };
+    let Cell::Int(n) = m.deref(m.heap.cell(a)) else {
+        return Ok(false);
+    };
+    if f.name() != "$task" || n < 0 {
+        return Ok(false);
+    }
+    let Some(t) = lock(&tl).tasks.get(n as usize).cloned() else {
+        return Ok(false);
+    };
+    let r = task_record(m, &t, n as usize);
+    Ok(m.unify(args[2], r))
+}
+
+/// The `task/7` record of task `i`.
+fn task_record(m: &mut Machine, t: &Task, i: usize) -> Cell {
+    let none = Cell::Atom(Atom::new("none"));
+    let id = task_term(m, i);
+    let goal = put_flat(m, &t.goal);
+    let parent = match t.parent {
+        Some(p) => task_term(m, p),
+        None => none,
+    };
+    let end = Cell::Flt(t.end.unwrap_or(t.start));
+    let err = match &t.error {
+        Some(e) => put_flat(m, e),
+        None => none,
+    };
+    let st = Cell::Atom(Atom::new(t.status.name()));
+    m.heap.compound(
+        Atom::new("task"),
+        &[id, goal, parent, Cell::Flt(t.start), end, st, err],
+    )
 }
 
 /// `timeline_events(+TL, -List)`: `T-Event` pairs in time order.
@@ -785,6 +812,13 @@ pub const TIMELINE_PREDICATES: &[Builtin] = &[
         tasks,
         "+timeline, -list",
         "The task tree as task/7 records."
+    ),
+    det!(
+        "$task",
+        3,
+        one_task,
+        "+timeline, +term, -term",
+        "One task's task/7 record."
     ),
     det!(
         "timeline_events",
