@@ -20,6 +20,7 @@ use super::scene::Scene;
 use super::visibility::{depth_tolerance, TargetPixels};
 use super::IdRenderer;
 use rapier3d::glamx::{DVec3, Pose3, Vec3};
+use rapier3d::parry::bounding_volume::Aabb;
 use rapier3d::parry::partitioning::{Bvh, BvhBuildStrategy};
 use rapier3d::parry::query::Ray;
 use rapier3d::parry::shape::SharedShape;
@@ -47,6 +48,8 @@ struct Placed {
 pub struct Prepared {
     bvh: Bvh,
     parts: Vec<Placed>,
+    /// The parts' world boxes (the BVH's leaves).
+    boxes: Vec<Aabb>,
 }
 
 /// What a ray hits.
@@ -81,7 +84,7 @@ impl Prepared {
             .map(|p| p.shape.compute_aabb(&p.pose))
             .collect();
         let bvh = Bvh::from_leaves(BvhBuildStrategy::Binned, &boxes);
-        Prepared { bvh, parts }
+        Prepared { bvh, parts, boxes }
     }
 
     /// [`Prepared::new`] for the rays of `window` only: a part whose box
@@ -93,17 +96,21 @@ impl Prepared {
     /// exactly the parts it would meet in the whole scene: the image is
     /// the same.
     pub fn within(scene: &Scene, cam: &Camera, window: PixelRect) -> Prepared {
-        Prepared::within_where(scene, cam, window, |_| true)
+        Prepared::within_where(scene, cam, window, |_| true, f64::INFINITY)
     }
 
     /// [`Prepared::within`] for the items whose id `keep` accepts (the
-    /// target alone, or everything but the target).
+    /// target alone, or everything but the target), and only the parts
+    /// whose boxes come within `reach` metres of the camera's centre (no
+    /// ray stopped at that distance can meet the others).
     pub fn within_where(
         scene: &Scene,
         cam: &Camera,
         window: PixelRect,
         keep: impl Fn(u32) -> bool,
+        reach: f64,
     ) -> Prepared {
+        let eye = cam.pose.t;
         let planes = window_planes(cam, window);
         let mut parts = Vec::new();
         let mut boxes = Vec::new();
@@ -114,7 +121,8 @@ impl Prepared {
             for p in &it.geometry.parts {
                 let pose = it.pose.compose(&p.local).to_f32();
                 let b = p.shape.compute_aabb(&pose);
-                if !box_meets(&planes, cam.pose.t, b.mins, b.maxs) {
+                if !box_meets(&planes, eye, b.mins, b.maxs) || nearest(eye, b.mins, b.maxs) > reach
+                {
                     continue;
                 }
                 boxes.push(b);
@@ -127,7 +135,24 @@ impl Prepared {
             }
         }
         let bvh = Bvh::from_leaves(BvhBuildStrategy::Binned, &boxes);
-        Prepared { bvh, parts }
+        Prepared { bvh, parts, boxes }
+    }
+
+    /// How far from `o` the farthest corner of any part's box lies (0 with
+    /// no parts): no surface of the prepared scene is farther.
+    fn farthest_from(&self, o: DVec3) -> f64 {
+        self.boxes
+            .iter()
+            .map(|b| {
+                let d = |lo: f32, hi: f32, c: f64| (lo as f64 - c).abs().max((hi as f64 - c).abs());
+                DVec3::new(
+                    d(b.mins.x, b.maxs.x, o.x),
+                    d(b.mins.y, b.maxs.y, o.y),
+                    d(b.mins.z, b.maxs.z, o.z),
+                )
+                .length()
+            })
+            .fold(0.0, f64::max)
     }
 
     /// The nearest hit of pixel `(u, v)` with depth in `[near, far]`; an
@@ -257,6 +282,16 @@ fn window_planes(cam: &Camera, w: PixelRect) -> [DVec3; 4] {
         n[i] = if v.dot(mid) < 0.0 { -v } else { v };
     }
     n
+}
+
+/// The distance from `o` to the nearest point of the box `[lo, hi]`, less
+/// a margin far above the f32 rounding of boxes and rays (so a part is
+/// dropped only when no ray can reach it).
+fn nearest(o: DVec3, lo: Vec3, hi: Vec3) -> f64 {
+    let c = |v: f64, lo: f32, hi: f32| v.clamp(lo as f64, hi as f64);
+    let p = DVec3::new(c(o.x, lo.x, hi.x), c(o.y, lo.y, hi.y), c(o.z, lo.z, hi.z));
+    let d = (p - o).length();
+    d - (1e-4 * d + 1e-6)
 }
 
 /// Does the box `[lo, hi]` reach inside every plane (through `o`, normals
@@ -457,8 +492,10 @@ impl CpuRenderer {
             return out;
         }
         let marked = |id: u32| mask.get(id as usize).copied().unwrap_or(false);
-        let target = Prepared::within_where(scene, cam, r, marked);
-        let others = Prepared::within_where(scene, cam, r, |id| !marked(id));
+        let target = Prepared::within_where(scene, cam, r, marked, f64::INFINITY);
+        // Nothing beyond the target's farthest corner can cover it.
+        let reach = target.farthest_from(cam.pose.t) * (1.0 + 1e-4) + 1e-6;
+        let others = Prepared::within_where(scene, cam, r, |id| !marked(id), reach);
         let rays = Rays::of(cam);
         // One row: how many pixels show the target, and the ids nearer
         // than it by more than the depth tolerance.
