@@ -77,19 +77,26 @@ fn package_roots(m: &mut Machine) -> Vec<PathBuf> {
     out
 }
 
+/// A name for a new object or model of world `cur` (given as `arg`):
+/// `permission_error(create, object, Name)` when something has it.
+fn new_name(m: &mut Machine, cur: usize, name: Atom, arg: Cell) -> PResult<()> {
+    if ws(m).worlds[cur].name_taken(name) {
+        return Err(PrologError::permission_err(
+            "create",
+            "object",
+            m.deref(arg),
+        ));
+    }
+    Ok(())
+}
+
 /// `load_urdf(+File, +Name, +Pose)`.
 fn load_urdf(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     let f = text(m, args[0])?;
     let name = atom(m, args[1])?;
     let base = terms::pose(m, args[2])?;
     let cur = ws(m).current;
-    if ws(m).worlds[cur].name_taken(name) {
-        return Err(PrologError::permission_err(
-            "create",
-            "object",
-            m.deref(args[1]),
-        ));
-    }
+    new_name(m, cur, name, args[1])?;
     let Some(path) = resolve_file(m, &f) else {
         return Err(PrologError::existence_err("file", m.deref(args[0])));
     };
@@ -198,13 +205,7 @@ fn spawn(m: &mut Machine, args: &[Cell], opts: Cell) -> PResult<bool> {
     let pose = terms::pose(m, args[3])?;
     let o = spawn_options(m, opts)?;
     let cur = ws(m).current;
-    if ws(m).worlds[cur].name_taken(name) {
-        return Err(PrologError::permission_err(
-            "create",
-            "object",
-            m.deref(args[0]),
-        ));
-    }
+    new_name(m, cur, name, args[0])?;
     let part = match &spec {
         ShapeSpec::Mesh(f, scale) => {
             let Some(path) = resolve_file(m, f) else {

@@ -126,12 +126,23 @@ pub fn float_list(m: &mut Machine, v: &[f64]) -> Cell {
 /// Round away float noise below a nanometre so printed poses read as the
 /// numbers a KB wrote (1.0, not 0.9999999999999998).
 pub fn clean(x: f64) -> f64 {
-    let r = (x * 1e9).round() / 1e9;
+    snap(x, 1e9)
+}
+
+/// `x` rounded to a multiple of `1 / per`, without a negative zero.
+fn snap(x: f64, per: f64) -> f64 {
+    let r = (x * per).round() / per;
     if r == 0.0 {
         0.0
     } else {
         r
     }
+}
+
+/// `permission_error(open, source_sink, File)`: a file that could not be
+/// written.
+pub fn cannot_open(m: &Machine, file: Cell) -> PrologError {
+    PrologError::permission_err("open", "source_sink", m.deref(file))
 }
 
 /// The pose term of `p`.
@@ -146,12 +157,7 @@ pub fn pose_term(m: &mut Machine, p: &Pose) -> Cell {
 /// Round to a micrometre: boxes come from parry's single precision, whose
 /// last digits are noise (0.040000003 for a 4 cm radius).
 pub fn micro(x: f64) -> f64 {
-    let r = (x * 1e6).round() / 1e6;
-    if r == 0.0 {
-        0.0
-    } else {
-        r
-    }
+    snap(x, 1e6)
 }
 
 /// `box([MinX,MinY,MinZ], [MaxX,MaxY,MaxZ])`, to the micrometre.

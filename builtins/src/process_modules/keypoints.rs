@@ -63,12 +63,7 @@ fn joint_pairs(m: &mut Machine, w: &World, robot: usize, chain: &Chain, q: &[f64
 /// `reachable`: within 1 cm and 0.1 rad, checked by forward kinematics).
 /// Fails when no free arm reaches.
 pub fn grasp(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
-    set_ctx(m, args[5]);
-    let cur = ws(m).current;
-    let found = with_world_ref(m, cur, |m, w| -> PResult<Option<Cell>> {
-        let r = robot(m, w, args[0])?;
-        let o = held_object(m, w, args[1])?;
-        let arms = arms(m, w, r, args[2])?;
+    let found = with_hand(m, args, 5, |m, w, r, o, arms| -> PResult<Option<Cell>> {
         let gs = grasps(m, args[3])?;
         for (k, a) in arms.iter().enumerate() {
             if arm_busy(w, r, a, None) {
@@ -97,15 +92,29 @@ pub fn grasp(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     })
 }
 
-/// `'$pm_held'(+Robot, +Obj, +Arms, -Arm, +Pred)`: the arm of Robot whose
-/// tool frame holds Obj (it is attached to that link); fails when none.
-pub fn held(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
-    set_ctx(m, args[4]);
+/// Run `f` in the current world with the robot, the object and the arms
+/// read from `args[0..3]` (`Robot, Obj, Arms`), errors naming the
+/// predicate in `args[pred]`: what the manipulation natives share.
+fn with_hand<T>(
+    m: &mut Machine,
+    args: &[Cell],
+    pred: usize,
+    f: impl FnOnce(&mut Machine, &World, usize, usize, Vec<Arm>) -> PResult<T>,
+) -> PResult<T> {
+    set_ctx(m, args[pred]);
     let cur = ws(m).current;
-    let found = with_world_ref(m, cur, |m, w| -> PResult<Option<Atom>> {
+    with_world_ref(m, cur, |m, w| -> PResult<T> {
         let r = robot(m, w, args[0])?;
         let o = held_object(m, w, args[1])?;
         let arms = arms(m, w, r, args[2])?;
+        f(m, w, r, o, arms)
+    })
+}
+
+/// `'$pm_held'(+Robot, +Obj, +Arms, -Arm, +Pred)`: the arm of Robot whose
+/// tool frame holds Obj (it is attached to that link); fails when none.
+pub fn held(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
+    let found = with_hand(m, args, 4, |_, w, r, o, arms| -> PResult<Option<Atom>> {
         let Some(att) = &w.objects[o].attached else {
             return Ok(None);
         };

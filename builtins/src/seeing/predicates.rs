@@ -362,14 +362,8 @@ fn render_file(
     let Some((cam, px)) = px else {
         return Err(aborted(m, Interrupted));
     };
-    match write_png(&path, cam.width, cam.height, &px) {
-        Ok(()) => Ok(true),
-        Err(_) => Err(PrologError::permission_err(
-            "open",
-            "source_sink",
-            m.deref(file),
-        )),
-    }
+    write_png(&path, cam.width, cam.height, &px).map_err(|_| terms::cannot_open(m, file))?;
+    Ok(true)
 }
 
 fn render_png3(m: &mut Machine, args: &[Cell]) -> PResult<bool> {

@@ -646,14 +646,8 @@ fn attachments(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
 
 fn write_file(m: &mut Machine, file: Cell, text: &str) -> PResult<bool> {
     let name = terms::text(m, file)?;
-    match std::fs::write(&name, text) {
-        Ok(()) => Ok(true),
-        Err(_) => Err(PrologError::permission_err(
-            "open",
-            "source_sink",
-            m.deref(file),
-        )),
-    }
+    std::fs::write(&name, text).map_err(|_| terms::cannot_open(m, file))?;
+    Ok(true)
 }
 
 /// `timeline_json(+TL, +File)`.
