@@ -85,6 +85,7 @@ fn report(s: &Setup, mode: IkMode, restarts: usize, n: usize) {
     let opts = IkOptions {
         mode,
         restarts,
+        remember: false,
         ..IkOptions::default()
     };
     let zero = vec![0.0; s.arm.dof()];
@@ -135,6 +136,7 @@ fn hard_target(s: &Setup) -> Pose {
     let mut g = Rng::seeded(99);
     let opts = IkOptions {
         restarts: 64,
+        remember: false,
         ..IkOptions::default()
     };
     loop {
@@ -172,6 +174,7 @@ fn benches(c: &mut Criterion) {
     ] {
         let opts = IkOptions {
             mode,
+            remember: false,
             ..IkOptions::default()
         };
         let mut rng = Rng::seeded(3);

@@ -44,7 +44,8 @@
 //!
 //! The attempt from the seed uses no random numbers, so its outcome is a
 //! function of the chain, the base, the target, the seed and the options;
-//! [`solve`] remembers the last [`FIRST_ATTEMPTS`] of them per thread.
+//! the solver remembers the last [`FIRST_ATTEMPTS`] of them per thread
+//! (unless `IkOptions::remember` is off).
 //! Projection asks the same question again and again (`blocking` in every
 //! stored world of a pick-up, where the robot has not moved), and a hit
 //! skips the attempt without changing the answer or the random stream: a
@@ -83,6 +84,10 @@ pub struct IkOptions {
     pub max_iters: usize,
     /// Random restarts after the attempt from the seed.
     pub restarts: usize,
+    /// Look the attempt from the seed up in the thread's cache of them,
+    /// and add it there (see the module's doc; off for measuring the
+    /// solver's own work).
+    pub remember: bool,
 }
 
 impl Default for IkOptions {
@@ -92,6 +97,7 @@ impl Default for IkOptions {
             pos_tol: 0.01,
             rot_tol: 0.1,
             max_iters: 100,
+            remember: true,
             restarts: 8,
         }
     }
@@ -156,7 +162,7 @@ pub fn solve(
     opts: &IkOptions,
     rng: &mut Rng,
 ) -> Option<IkSolution> {
-    solve_inner(
+    solve_with_stats(
         chain,
         base_world,
         target,
@@ -164,7 +170,6 @@ pub fn solve(
         opts,
         rng,
         &mut IkStats::default(),
-        true,
     )
 }
 
@@ -219,22 +224,6 @@ pub fn solve_with_stats(
     rng: &mut Rng,
     stats: &mut IkStats,
 ) -> Option<IkSolution> {
-    solve_inner(chain, base_world, target, seed, opts, rng, stats, false)
-}
-
-/// [`solve_with_stats`], looking the first attempt up in (and adding it
-/// to) the thread's cache when `remember` is set.
-#[allow(clippy::too_many_arguments)]
-fn solve_inner(
-    chain: &Chain,
-    base_world: &Pose,
-    target: &Pose,
-    seed: &[f64],
-    opts: &IkOptions,
-    rng: &mut Rng,
-    stats: &mut IkStats,
-    remember: bool,
-) -> Option<IkSolution> {
     let n = chain.dof();
     if !target.t.is_finite() || !target.q.is_finite() {
         return None;
@@ -248,7 +237,9 @@ fn solve_inner(
     }
     let target = Pose::new(target.t, target.q);
     let mut w = Work::new(chain, n);
-    let key = remember.then(|| first_key(chain, base_world, &target, seed, opts));
+    let key = opts
+        .remember
+        .then(|| first_key(chain, base_world, &target, seed, opts));
     let known = key.as_ref().and_then(|k| {
         FIRST.with_borrow_mut(|c| {
             let i = c.iter().position(|(e, _)| e == k)?;
@@ -610,6 +601,10 @@ mod tests {
         let c = arm();
         let base = Pose::from_xyz(-1.0, 0.0, 0.8);
         let opts = IkOptions::default();
+        let plain_opts = IkOptions {
+            remember: false,
+            ..IkOptions::default()
+        };
         let mut gen = Rng::seeded(23);
         // Targets each asked three times, from seeds that reach at once and
         // from seeds that need restarts (and one out of reach), mixed with
@@ -631,7 +626,7 @@ mod tests {
         for (k, (target, seed)) in asks.iter().enumerate() {
             let chain = if k % 5 == 4 { &other } else { &c };
             let mut st = IkStats::default();
-            let plain = solve_with_stats(chain, &base, target, seed, &opts, &mut r1, &mut st);
+            let plain = solve_with_stats(chain, &base, target, seed, &plain_opts, &mut r1, &mut st);
             let fast = solve(chain, &base, target, seed, &opts, &mut r2);
             assert_eq!(
                 plain.as_ref().map(|s| &s.q),
