@@ -625,6 +625,22 @@ impl IdRenderer for CpuRenderer {
     }
 }
 
+/// For tests: the CPU ray caster with only `render_ids`, so the trait's
+/// provided methods (`render_into`, `count_ids`, no `target_pixels`) are
+/// what runs, as for a back end without its own.
+#[cfg(test)]
+pub(crate) struct RenderIdsOnly;
+
+#[cfg(test)]
+impl IdRenderer for RenderIdsOnly {
+    fn render_ids(&mut self, s: &Scene, c: &Camera, w: Option<PixelRect>) -> IdImage {
+        CpuRenderer.render_ids(s, c, w)
+    }
+    fn name(&self) -> &'static str {
+        "render-ids-only"
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -895,18 +911,6 @@ mod tests {
         assert_eq!(CpuRenderer.count_ids(&s, &c, win), n);
     }
 
-    /// Only `render_ids`: the trait's provided `render_into` and
-    /// `count_ids` (what a back end without its own gets).
-    struct Plain;
-    impl IdRenderer for Plain {
-        fn render_ids(&mut self, s: &Scene, c: &Camera, w: Option<PixelRect>) -> IdImage {
-            CpuRenderer.render_ids(s, c, w)
-        }
-        fn name(&self) -> &'static str {
-            "plain"
-        }
-    }
-
     #[test]
     fn provided_methods_agree_with_the_cpu_ones() {
         let s = Scene {
@@ -932,14 +936,14 @@ mod tests {
         stale.ids.fill(7);
         let (mut a, mut b) = (stale.clone(), stale);
         CpuRenderer.render_into(&s, &c, win, &mut a);
-        Plain.render_into(&s, &c, win, &mut b);
+        RenderIdsOnly.render_into(&s, &c, win, &mut b);
         assert_eq!(a, b);
         assert_eq!(a.id(0, 0), 7);
         assert_eq!(a.id(31, 11), BACKGROUND);
         assert_eq!(
             CpuRenderer.count_ids(&s, &c, win),
-            Plain.count_ids(&s, &c, win)
+            RenderIdsOnly.count_ids(&s, &c, win)
         );
-        assert!(Plain.count_ids(&s, &c, win) > 1000);
+        assert!(RenderIdsOnly.count_ids(&s, &c, win) > 1000);
     }
 }

@@ -501,7 +501,7 @@ fn bodies_hit(scene: &Scene, hit: &[bool]) -> Vec<BodyId> {
 mod tests {
     use super::*;
     use crate::pose::Pose;
-    use crate::seeing::raycast::CpuRenderer;
+    use crate::seeing::raycast::{CpuRenderer, RenderIdsOnly};
     use crate::world::objects::Object;
     use crate::world::shapes::{primitive_part, Geometry, ShapeSpec};
     use envision_interpreter::Atom;
@@ -621,21 +621,8 @@ mod tests {
         visibility(&w2, &c, Target::Object(3), &mut CpuRenderer, &mut cache);
         assert_eq!((cache.full_renders, cache.target_casts), (1, 1));
         // A renderer without a target-first way renders the window.
-        visibility(&w2, &c, Target::Object(3), &mut FullOnly, &mut cache);
+        visibility(&w2, &c, Target::Object(3), &mut RenderIdsOnly, &mut cache);
         assert_eq!(cache.full_renders, 2);
-    }
-
-    /// The CPU ray caster without its target-first casting: every question
-    /// goes through the full render, as on a rasteriser.
-    struct FullOnly;
-
-    impl IdRenderer for FullOnly {
-        fn render_ids(&mut self, s: &Scene, c: &Camera, w: Option<PixelRect>) -> IdImage {
-            CpuRenderer.render_ids(s, c, w)
-        }
-        fn name(&self) -> &'static str {
-            "full-only"
-        }
     }
 
     #[test]
@@ -669,10 +656,10 @@ mod tests {
                 let mut a = SeeingCache::default();
                 let mut b = SeeingCache::default();
                 let fast = visible_count(&w, &c, t, &mut CpuRenderer, &mut a);
-                let full = visible_count(&w, &c, t, &mut FullOnly, &mut b);
+                let full = visible_count(&w, &c, t, &mut RenderIdsOnly, &mut b);
                 assert_eq!(fast, full, "case {case} object {k}");
                 let fast = occluders(&w, &c, t, &mut CpuRenderer, &mut a);
-                let full = occluders(&w, &c, t, &mut FullOnly, &mut b);
+                let full = occluders(&w, &c, t, &mut RenderIdsOnly, &mut b);
                 assert_eq!(fast, full, "case {case} object {k}");
                 assert_eq!(a.full_renders, 0);
                 compared.0 += 1;
