@@ -25,6 +25,7 @@ use crate::world::urdf::{JointKind, ModelDef};
 use envision_interpreter::Atom;
 use rapier3d::glamx::{DMat3, DQuat, DVec3};
 use std::f64::consts::PI;
+use std::sync::Arc;
 
 /// Why a chain cannot be built.
 #[derive(Debug, Clone)]
@@ -159,6 +160,15 @@ pub struct Chain {
     pub(crate) digest: u64,
 }
 
+/// How many chains a thread keeps for [`Chain::shared`].
+pub const SHARED_CHAINS: usize = 16;
+
+thread_local! {
+    /// [`Chain::shared`]'s cache: (definition, base, tip, chain).
+    static SHARED: std::cell::RefCell<Vec<(Arc<ModelDef>, String, String, Chain)>> =
+        const { std::cell::RefCell::new(Vec::new()) };
+}
+
 /// The rotation taking z onto `axis`.
 fn align(axis: DVec3) -> DMat3 {
     if axis.length_squared() < 0.5 {
@@ -186,6 +196,31 @@ impl Chain {
     /// with the master at 0 (see [`Chain::new_at`]).
     pub fn new(def: &ModelDef, base: &str, tip: &str) -> Result<Chain, ChainError> {
         Chain::new_at(def, base, tip, &[])
+    }
+
+    /// [`Chain::new`] for a loaded model, from the thread's cache of the
+    /// last [`SHARED_CHAINS`] chains built: the reaching and seeing natives
+    /// build the arms' and the head's chains for every question, and a
+    /// chain depends only on the model's (immutable, shared) definition and
+    /// the two links. The cache keeps the definitions alive, so an address
+    /// it compares is never reused while it is kept.
+    pub fn shared(def: &Arc<ModelDef>, base: &str, tip: &str) -> Result<Chain, ChainError> {
+        let hit = SHARED.with_borrow(|c| {
+            c.iter()
+                .find(|(d, b, t, _)| Arc::ptr_eq(d, def) && b == base && t == tip)
+                .map(|e| e.3.clone())
+        });
+        if let Some(c) = hit {
+            return Ok(c);
+        }
+        let c = Chain::new(def, base, tip)?;
+        SHARED.with_borrow_mut(|cache| {
+            if cache.len() >= SHARED_CHAINS {
+                cache.remove(0);
+            }
+            cache.push((def.clone(), base.to_string(), tip.to_string(), c.clone()));
+        });
+        Ok(c)
     }
 
     /// [`Chain::new`], with the mimic joints whose master is outside the
@@ -550,6 +585,27 @@ pub(crate) mod tests {
         let f = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../kb/models/pr2.urdf");
         let mut w = Vec::new();
         Arc::new(urdf::load(&f, &[], &mut w).expect("kb pr2 loads"))
+    }
+
+    #[test]
+    fn shared_chains_are_the_chains_new_builds() {
+        let def = kb_pr2();
+        let other = kb_pr2();
+        for _ in 0..3 {
+            for (b, t) in [
+                ("torso_lift_link", "r_gripper_tool_frame"),
+                ("torso_lift_link", "wide_stereo_optical_frame"),
+            ] {
+                let fresh = Chain::new(&def, b, t).unwrap();
+                for d in [&def, &other] {
+                    let c = Chain::shared(d, b, t).unwrap();
+                    assert_eq!(c.digest(), fresh.digest());
+                    assert_eq!(c.joints, fresh.joints);
+                }
+            }
+        }
+        assert!(Chain::shared(&def, "torso_lift_link", "no_such_link").is_err());
+        assert!(SHARED.with_borrow(|c| c.len()) <= SHARED_CHAINS);
     }
 
     fn lcg(s: &mut u64) -> f64 {

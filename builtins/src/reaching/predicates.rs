@@ -280,7 +280,7 @@ fn camera(m: &mut Machine, w: &World, robot: usize, culprit: Cell) -> PResult<Ch
     let def = &w.models[robot].def;
     let (base, l) = robot_camera(m, w, robot, culprit)?;
     let tip = def.links[l].name;
-    Chain::new(def, base.name(), tip.name()).map_err(|e| {
+    Chain::shared(def, base.name(), tip.name()).map_err(|e| {
         let spec = m
             .heap
             .compound(Atom::new("camera"), &[Cell::Atom(base), Cell::Atom(tip)]);

@@ -39,10 +39,15 @@ pub struct Arm {
 
 impl Arm {
     /// The arm `name` of a model: the chain from `base` to `tip`.
-    pub fn new(def: &ModelDef, name: Atom, base: &str, tip: &str) -> Result<Arm, ChainError> {
+    pub fn new(
+        def: &std::sync::Arc<ModelDef>,
+        name: Atom,
+        base: &str,
+        tip: &str,
+    ) -> Result<Arm, ChainError> {
         Ok(Arm {
             name,
-            chain: Chain::new(def, base, tip)?,
+            chain: Chain::shared(def, base, tip)?,
         })
     }
 }
