@@ -163,9 +163,13 @@ pub struct Chain {
 /// How many chains a thread keeps for [`Chain::shared`].
 pub const SHARED_CHAINS: usize = 16;
 
+/// One cached chain: the definition it was built from, its base and tip
+/// links, and the chain.
+type SharedChain = (Arc<ModelDef>, String, String, Chain);
+
 thread_local! {
-    /// [`Chain::shared`]'s cache: (definition, base, tip, chain).
-    static SHARED: std::cell::RefCell<Vec<(Arc<ModelDef>, String, String, Chain)>> =
+    /// [`Chain::shared`]'s cache.
+    static SHARED: std::cell::RefCell<Vec<SharedChain>> =
         const { std::cell::RefCell::new(Vec::new()) };
 }
 
