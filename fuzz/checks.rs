@@ -12,9 +12,8 @@ use envision_interpreter::library;
 use envision_interpreter::machine::copy;
 use envision_interpreter::reader::{OpTable, OpType, Quotes, ReadFlags, Reader};
 use envision_interpreter::term::write::{write_term, WriteOptions};
-use envision_interpreter::term::{Atom, Cell, FlatTerm, Store};
+use envision_interpreter::term::{Atom, Cell, FlatTerm};
 use envision_interpreter::{Database, Machine};
-use std::collections::HashMap;
 use std::sync::Arc;
 
 /// The most terms a check reads from one input: the reader skips a bad
@@ -97,43 +96,6 @@ fn ops_from(data: &[u8]) -> OpTable {
     ops
 }
 
-/// Are `a` and `b` the same term up to the names of their variables (each
-/// in its own store)? An explicit stack; variables must correspond one to
-/// one; floats by their bits, NaN to NaN.
-fn same_term(a: &FlatTerm, b: &FlatTerm) -> bool {
-    let mut vab: HashMap<u32, u32> = HashMap::new();
-    let mut vba: HashMap<u32, u32> = HashMap::new();
-    let mut work = vec![(a.root(), b.root())];
-    while let Some((x, y)) = work.pop() {
-        match (x, y) {
-            (Cell::Ref(i), Cell::Ref(j)) => {
-                if *vab.entry(i).or_insert(j) != j || *vba.entry(j).or_insert(i) != i {
-                    return false;
-                }
-            }
-            (Cell::Atom(p), Cell::Atom(q)) if p == q => {}
-            (Cell::Int(p), Cell::Int(q)) if p == q => {}
-            (Cell::Flt(p), Cell::Flt(q)) if p.to_bits() == q.to_bits() => {}
-            (Cell::Flt(p), Cell::Flt(q)) if p.is_nan() && q.is_nan() => {}
-            (Cell::Big(i), Cell::Big(j)) if a.big(i) == b.big(j) => {}
-            (Cell::Str(i), Cell::Str(j)) if a.string(i) == b.string(j) => {}
-            (Cell::Cmp(_) | Cell::Lst(_), Cell::Cmp(_) | Cell::Lst(_)) => {
-                let (Some((f, n, p)), Some((g, k, q))) = (a.functor_of(x), b.functor_of(y)) else {
-                    return false;
-                };
-                if f != g || n != k || matches!(x, Cell::Lst(_)) != matches!(y, Cell::Lst(_)) {
-                    return false;
-                }
-                for i in 0..n {
-                    work.push((a.cell(p + i), b.cell(q + i)));
-                }
-            }
-            _ => return false,
-        }
-    }
-    true
-}
-
 /// `'$VAR'(N)` is written as a variable name by `writeq`: not the same term
 /// read back.
 fn has_numbervar(t: &FlatTerm) -> bool {
@@ -180,7 +142,7 @@ pub fn writeq_read(data: &[u8]) {
             write_term(&t, t.root(), &opts, &ops, &mut out);
             let src = format!("{out} .");
             match Reader::new(&src).next_term(&ops, &flags) {
-                Ok(Some(back)) if same_term(&t, &back.term) => {}
+                Ok(Some(back)) if t.is_variant(&back.term) => {}
                 Ok(Some(back)) => {
                     let mut again = String::new();
                     write_term(&back.term, back.term.root(), &opts, &ops, &mut again);

@@ -14,8 +14,7 @@
 use envision_interpreter::library::arith::Rng;
 use envision_interpreter::reader::{OpTable, OpType, Quotes, ReadFlags, Reader};
 use envision_interpreter::term::write::{write_term, WriteOptions};
-use envision_interpreter::term::{atoms, Atom, Cell, FlatTerm, Store};
-use std::collections::HashMap;
+use envision_interpreter::term::{atoms, Atom, Cell, FlatTerm};
 use std::sync::Arc;
 
 /// Names the random operators take: symbol-char, letter-digit and solo
@@ -163,39 +162,6 @@ impl Gen<'_> {
     }
 }
 
-/// Are `a` and `b` the same term up to variable names? (An explicit stack.)
-fn same_term(a: &FlatTerm, b: &FlatTerm) -> bool {
-    let mut vab: HashMap<u32, u32> = HashMap::new();
-    let mut vba: HashMap<u32, u32> = HashMap::new();
-    let mut work = vec![(a.root(), b.root())];
-    while let Some((x, y)) = work.pop() {
-        match (x, y) {
-            (Cell::Ref(i), Cell::Ref(j)) => {
-                if *vab.entry(i).or_insert(j) != j || *vba.entry(j).or_insert(i) != i {
-                    return false;
-                }
-            }
-            (Cell::Atom(p), Cell::Atom(q)) if p == q => {}
-            (Cell::Int(p), Cell::Int(q)) if p == q => {}
-            (Cell::Flt(p), Cell::Flt(q)) if p.to_bits() == q.to_bits() => {}
-            (Cell::Str(i), Cell::Str(j)) if a.string(i) == b.string(j) => {}
-            (Cell::Cmp(_) | Cell::Lst(_), Cell::Cmp(_) | Cell::Lst(_)) => {
-                let (Some((f, n, p)), Some((g, k, q))) = (a.functor_of(x), b.functor_of(y)) else {
-                    return false;
-                };
-                if f != g || n != k {
-                    return false;
-                }
-                for i in 0..n {
-                    work.push((a.cell(p + i), b.cell(q + i)));
-                }
-            }
-            _ => return false,
-        }
-    }
-    true
-}
-
 /// Write `t` with `writeq` (the `iso` flag as given), read it back with the
 /// same flag and table; `Err` says how it went wrong.
 fn roundtrip(t: &FlatTerm, ops: &OpTable, iso: bool) -> Result<(), String> {
@@ -212,7 +178,7 @@ fn roundtrip(t: &FlatTerm, ops: &OpTable, iso: bool) -> Result<(), String> {
     };
     let src = format!("{text} .");
     match Reader::new(&src).next_term(ops, &flags) {
-        Ok(Some(rt)) if same_term(t, &rt.term) => Ok(()),
+        Ok(Some(rt)) if t.is_variant(&rt.term) => Ok(()),
         Ok(Some(rt)) => {
             let mut back = String::new();
             write_term(&rt.term, rt.term.root(), &opts, ops, &mut back);

@@ -7,8 +7,7 @@
 
 use envision_interpreter::reader::{OpTable, OpType, Quotes, ReadFlags, Reader};
 use envision_interpreter::term::write::{write_term, WriteOptions};
-use envision_interpreter::term::{Atom, Cell, FlatTerm, Store};
-use std::collections::HashMap;
+use envision_interpreter::term::{Atom, FlatTerm};
 
 /// Double-quoted text as a string object (SWI's default), so that the
 /// cases hold strings as well as code lists.
@@ -37,44 +36,6 @@ fn writeq(t: &FlatTerm, ops: &OpTable) -> String {
     s
 }
 
-/// Are `a` and `b` the same term up to the names of their variables (each a
-/// term in its own store)? Both are walked together with an explicit stack,
-/// reading each cell from its own store: a big integer or a string is
-/// compared by value, a compound by name, arity and arguments, and variables
-/// must correspond one to one (the same sharing on both sides).
-fn same_term(a: &FlatTerm, b: &FlatTerm) -> bool {
-    let mut vars_ab: HashMap<u32, u32> = HashMap::new();
-    let mut vars_ba: HashMap<u32, u32> = HashMap::new();
-    let mut work = vec![(a.root(), b.root())];
-    while let Some((x, y)) = work.pop() {
-        match (x, y) {
-            (Cell::Ref(i), Cell::Ref(j)) => {
-                if *vars_ab.entry(i).or_insert(j) != j || *vars_ba.entry(j).or_insert(i) != i {
-                    return false;
-                }
-            }
-            (Cell::Atom(p), Cell::Atom(q)) if p == q => {}
-            (Cell::Int(p), Cell::Int(q)) if p == q => {}
-            (Cell::Flt(p), Cell::Flt(q)) if p.to_bits() == q.to_bits() => {}
-            (Cell::Big(i), Cell::Big(j)) if a.big(i) == b.big(j) => {}
-            (Cell::Str(i), Cell::Str(j)) if a.string(i) == b.string(j) => {}
-            (Cell::Cmp(_) | Cell::Lst(_), Cell::Cmp(_) | Cell::Lst(_)) => {
-                let (Some((f, n, p)), Some((g, k, q))) = (a.functor_of(x), b.functor_of(y)) else {
-                    return false;
-                };
-                if f != g || n != k || matches!(x, Cell::Lst(_)) != matches!(y, Cell::Lst(_)) {
-                    return false;
-                }
-                for i in 0..n {
-                    work.push((a.cell(p + i), b.cell(q + i)));
-                }
-            }
-            _ => return false,
-        }
-    }
-    true
-}
-
 /// Write `text`'s term with `write`, read the text back and say how it
 /// differs, if it does.
 fn check_roundtrip(
@@ -93,7 +54,7 @@ fn check_roundtrip(
             ))
         }
     };
-    if same_term(&t, &t2) && t.nvars == t2.nvars {
+    if t.is_variant(&t2) && t.nvars == t2.nvars {
         Ok(())
     } else {
         Err(format!(
@@ -281,5 +242,41 @@ fn a_broken_writer_fails_the_check() {
         for c in *breaks {
             assert_eq!(check_roundtrip(c, &ops, &writeq), Ok(()), "{c}");
         }
+    }
+}
+
+#[test]
+fn variants_are_told_from_terms_that_differ() {
+    let ops = OpTable::with_defaults();
+    let same = [
+        ("f(X, Y, X)", "f(A, B, A)"),
+        ("[a, \"s\" | T]", "[a, \"s\" | U]"),
+        (
+            "g(123456789012345678901234567890)",
+            "g(123456789012345678901234567890)",
+        ),
+        ("h(nan)", "h(nan)"),
+    ];
+    for (a, b) in same {
+        let (ta, tb) = (read(a, &ops), read(b, &ops));
+        assert!(ta.is_variant(&tb), "{a} ~ {b}");
+    }
+    let differ = [
+        ("f(X, Y, X)", "f(A, B, B)"),
+        ("f(X, X)", "f(A, B)"),
+        ("f(A, B)", "f(X, X)"),
+        ("[a]", "'[|]'(a)"),
+        (
+            "g(123456789012345678901234567890)",
+            "g(123456789012345678901234567891)",
+        ),
+        ("\"ab\"", "\"ac\""),
+        ("1.0", "1"),
+        ("0.0", "-0.0"),
+        ("f(a)", "f(a, b)"),
+    ];
+    for (a, b) in differ {
+        let (ta, tb) = (read(a, &ops), read(b, &ops));
+        assert!(!ta.is_variant(&tb), "{a} !~ {b}");
     }
 }

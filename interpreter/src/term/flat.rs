@@ -10,6 +10,7 @@
 use super::cell::Cell;
 use super::store::Store;
 use num_bigint::BigInt;
+use rustc_hash::FxHashMap as HashMap;
 use std::sync::Arc;
 
 /// A term that owns its cells.
@@ -37,6 +38,50 @@ impl FlatTerm {
     /// The root cell.
     pub fn root(&self) -> Cell {
         self.cells[0]
+    }
+
+    /// Is `other` the same term up to the names of its variables (a variant,
+    /// each term read from its own store)? Both are walked together with an
+    /// explicit stack: variables must correspond one to one (the same
+    /// sharing on both sides), a compound matches by name, arity and
+    /// arguments (a list cell only a list cell), big integers and strings by
+    /// value, floats by their bits, except that any NaN is the same as any
+    /// NaN (written and read back, a NaN's payload is not kept). Round trips
+    /// through the writer and the reader are checked with it.
+    pub fn is_variant(&self, other: &FlatTerm) -> bool {
+        let (a, b) = (self, other);
+        let mut vab: HashMap<u32, u32> = HashMap::default();
+        let mut vba: HashMap<u32, u32> = HashMap::default();
+        let mut work = vec![(a.root(), b.root())];
+        while let Some((x, y)) = work.pop() {
+            match (x, y) {
+                (Cell::Ref(i), Cell::Ref(j)) => {
+                    if *vab.entry(i).or_insert(j) != j || *vba.entry(j).or_insert(i) != i {
+                        return false;
+                    }
+                }
+                (Cell::Atom(p), Cell::Atom(q)) if p == q => {}
+                (Cell::Int(p), Cell::Int(q)) if p == q => {}
+                (Cell::Flt(p), Cell::Flt(q)) if p.to_bits() == q.to_bits() => {}
+                (Cell::Flt(p), Cell::Flt(q)) if p.is_nan() && q.is_nan() => {}
+                (Cell::Big(i), Cell::Big(j)) if a.big(i) == b.big(j) => {}
+                (Cell::Str(i), Cell::Str(j)) if a.string(i) == b.string(j) => {}
+                (Cell::Cmp(_) | Cell::Lst(_), Cell::Cmp(_) | Cell::Lst(_)) => {
+                    let (Some((f, n, p)), Some((g, k, q))) = (a.functor_of(x), b.functor_of(y))
+                    else {
+                        return false;
+                    };
+                    if f != g || n != k || matches!(x, Cell::Lst(_)) != matches!(y, Cell::Lst(_)) {
+                        return false;
+                    }
+                    for i in 0..n {
+                        work.push((a.cell(p + i), b.cell(q + i)));
+                    }
+                }
+                _ => return false,
+            }
+        }
+        true
     }
 }
 
