@@ -10,7 +10,7 @@
 
 use envision_interpreter::library;
 use envision_interpreter::machine::copy;
-use envision_interpreter::reader::{OpTable, OpType, Quotes, ReadFlags, Reader};
+use envision_interpreter::reader::{OpClass, OpTable, OpType, Quotes, ReadFlags, Reader};
 use envision_interpreter::term::write::{write_term, WriteOptions};
 use envision_interpreter::term::{Atom, Cell, FlatTerm};
 use envision_interpreter::{Database, Machine};
@@ -66,16 +66,6 @@ const OP_NAMES: &[&str] = &[
     "=", "e", "dynamic",
 ];
 
-const OP_TYPES: [OpType; 7] = [
-    OpType::Xfx,
-    OpType::Xfy,
-    OpType::Yfx,
-    OpType::Fy,
-    OpType::Fx,
-    OpType::Xf,
-    OpType::Yf,
-];
-
 const PRIORITIES: [u32; 8] = [1, 100, 200, 500, 700, 999, 1000, 1200];
 
 /// The default operator table with the operators the leading bytes name
@@ -85,9 +75,9 @@ fn ops_from(data: &[u8]) -> OpTable {
     let mut ops = OpTable::with_defaults();
     for c in data.chunks_exact(3) {
         let name = Atom::new(OP_NAMES[c[0] as usize % OP_NAMES.len()]);
-        let typ = OP_TYPES[c[1] as usize % OP_TYPES.len()];
-        let infix = matches!(typ, OpType::Xfx | OpType::Xfy | OpType::Yfx);
-        let postfix = matches!(typ, OpType::Xf | OpType::Yf);
+        let typ = OpType::ALL[c[1] as usize % OpType::ALL.len()];
+        let infix = typ.class() == OpClass::Infix;
+        let postfix = typ.class() == OpClass::Postfix;
         if (infix && ops.postfix(name).is_some()) || (postfix && ops.infix(name).is_some()) {
             continue;
         }

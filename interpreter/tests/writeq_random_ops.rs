@@ -12,7 +12,7 @@
 //! every class.
 
 use envision_interpreter::library::arith::Rng;
-use envision_interpreter::reader::{OpTable, OpType, Quotes, ReadFlags, Reader};
+use envision_interpreter::reader::{OpClass, OpTable, OpType, Quotes, ReadFlags, Reader};
 use envision_interpreter::term::write::{write_term, WriteOptions};
 use envision_interpreter::term::{atoms, Atom, Cell, FlatTerm};
 use std::sync::Arc;
@@ -33,33 +33,15 @@ fn pick<'a>(rng: &mut Rng, items: &[&'a str]) -> &'a str {
     items[rng.below(items.len() as u64) as usize]
 }
 
-const TYPES: [OpType; 7] = [
-    OpType::Xfx,
-    OpType::Xfy,
-    OpType::Yfx,
-    OpType::Fy,
-    OpType::Fx,
-    OpType::Xf,
-    OpType::Yf,
-];
-
-fn is_infix(t: OpType) -> bool {
-    matches!(t, OpType::Xfx | OpType::Xfy | OpType::Yfx)
-}
-
-fn is_postfix(t: OpType) -> bool {
-    matches!(t, OpType::Xf | OpType::Yf)
-}
-
 /// The default table with up to eleven random operators added.
 fn random_ops(rng: &mut Rng) -> OpTable {
     let mut ops = OpTable::with_defaults();
     for _ in 0..rng.below(12) {
         let name = Atom::new(pick(rng, OP_NAMES));
-        let typ = TYPES[rng.below(7) as usize];
+        let typ = OpType::ALL[rng.below(7) as usize];
         // ISO: no infix and postfix operator of the same name.
-        if (is_infix(typ) && ops.postfix(name).is_some())
-            || (is_postfix(typ) && ops.infix(name).is_some())
+        if (typ.class() == OpClass::Infix && ops.postfix(name).is_some())
+            || (typ.class() == OpClass::Postfix && ops.infix(name).is_some())
         {
             continue;
         }

@@ -27,6 +27,17 @@ pub enum OpType {
 }
 
 impl OpType {
+    /// Every operator type, infix, prefix, then postfix.
+    pub const ALL: [OpType; 7] = [
+        OpType::Xfx,
+        OpType::Xfy,
+        OpType::Yfx,
+        OpType::Fy,
+        OpType::Fx,
+        OpType::Xf,
+        OpType::Yf,
+    ];
+
     /// Parse `xfx`, `fy`, ...
     pub fn from_name(s: &str) -> Option<OpType> {
         Some(match s {
