@@ -6,7 +6,9 @@
 //! first. A render of a window (an object's projected box, what every
 //! visibility question asks for) first leaves out the parts whose boxes lie
 //! outside the window's pyramid of rays ([`Prepared::within`]), which no
-//! ray of it could meet. A ray starts on the near plane (geometry nearer than `near` is
+//! ray of it could meet. Counting a target's pixels casts, in each row,
+//! only the stretch where the image of the target's box lies
+//! ([`RowSpans`]): the rest of the row's rays would miss that box. A ray starts on the near plane (geometry nearer than `near` is
 //! clipped away, as a rasteriser clips it) and ends on the far plane; it is
 //! cast with `solid = false`, so a ray that starts inside a body sees that
 //! body's inside faces (no culling, as the GPU back end draws both faces).
@@ -20,7 +22,7 @@ use super::scene::Scene;
 use super::visibility::{depth_tolerance, TargetPixels};
 use super::IdRenderer;
 use rapier3d::glamx::{DVec3, Pose3, Vec3};
-use rapier3d::parry::bounding_volume::Aabb;
+use rapier3d::parry::bounding_volume::{Aabb, BoundingVolume};
 use rapier3d::parry::partitioning::{Bvh, BvhBuildStrategy};
 use rapier3d::parry::query::Ray;
 use rapier3d::parry::shape::SharedShape;
@@ -263,6 +265,106 @@ impl Rays {
     }
 }
 
+/// Where in each row the rays can meet a prepared scene's parts at all.
+///
+/// A ray visits a part only if it crosses the part's box (the BVH tests
+/// the box first), and the image of a box wholly in front of the camera is
+/// the convex hull of its eight corners' images. So the pixels of row `v`
+/// whose rays can meet the box lie between the leftmost and rightmost
+/// points where the segments joining the corners' images cross the row's
+/// centre line; the rest of the row is background without casting. The
+/// stretch is widened by [`SPAN_MARGIN`] pixels, far above the rounding of
+/// the f32 rays and boxes, so the image is the one every pixel's ray gives.
+/// A scene of more than [`SPAN_BOXES`] parts is bounded by one box around
+/// them all.
+struct RowSpans {
+    /// Image points `(x, y)` of the boxes' corners, eight per box.
+    corners: Vec<[f64; 2]>,
+}
+
+/// How many pixels [`RowSpans`] widens each row's stretch by.
+const SPAN_MARGIN: f64 = 0.25;
+
+/// Up to how many parts [`RowSpans`] bounds each part's box on its own.
+const SPAN_BOXES: usize = 2;
+
+impl RowSpans {
+    /// The spans of `prep` seen by `cam`, or `None` where a box corner lies
+    /// on or behind the camera's plane (its image is not a bound then).
+    fn of(prep: &Prepared, cam: &Camera) -> Option<RowSpans> {
+        let merged;
+        let boxes: &[Aabb] = if prep.boxes.len() <= SPAN_BOXES {
+            &prep.boxes
+        } else {
+            let mut b = Aabb::new_invalid();
+            for x in &prep.boxes {
+                b.merge(x);
+            }
+            merged = [b];
+            &merged
+        };
+        let to_cam = cam.pose.inverse();
+        let f = cam.focal();
+        let (cx, cy) = (cam.width as f64 / 2.0, cam.height as f64 / 2.0);
+        let mut corners = Vec::with_capacity(8 * boxes.len());
+        for b in boxes {
+            for k in 0..8 {
+                let c = DVec3::new(
+                    if k & 1 == 0 { b.mins.x } else { b.maxs.x } as f64,
+                    if k & 2 == 0 { b.mins.y } else { b.maxs.y } as f64,
+                    if k & 4 == 0 { b.mins.z } else { b.maxs.z } as f64,
+                );
+                let p = to_cam.apply(c);
+                if !p.is_finite() || p.z <= 1e-6 {
+                    return None;
+                }
+                corners.push([f * p.x / p.z + cx, f * p.y / p.z + cy]);
+            }
+        }
+        Some(RowSpans { corners })
+    }
+
+    /// The pixels `u0..u1` of row `v`, within `x0..x1`, whose rays can
+    /// meet a box (empty when none can).
+    fn span(&self, v: u32, x0: u32, x1: u32) -> (u32, u32) {
+        self.span_with(v, x0, x1, SPAN_MARGIN)
+    }
+
+    /// [`RowSpans::span`] widened by `margin` pixels (tests narrow it to
+    /// show that a too-tight stretch loses pixels).
+    fn span_with(&self, v: u32, x0: u32, x1: u32, margin: f64) -> (u32, u32) {
+        let y = v as f64 + 0.5;
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for g in self.corners.chunks(8) {
+            for i in 0..g.len() {
+                let [xi, yi] = g[i];
+                for &[xj, yj] in &g[i + 1..] {
+                    if (yi - y) * (yj - y) > 0.0 {
+                        continue;
+                    }
+                    let (a, b) = if yi == yj {
+                        (xi.min(xj), xi.max(xj))
+                    } else {
+                        let x = xi + (y - yi) * (xj - xi) / (yj - yi);
+                        (x, x)
+                    };
+                    lo = lo.min(a);
+                    hi = hi.max(b);
+                }
+            }
+        }
+        if lo.is_nan() || hi.is_nan() || lo > hi {
+            return (x0, x0);
+        }
+        // Pixel u's ray goes through the image point u + 0.5.
+        let u0 = (lo - margin - 0.5).ceil().max(x0 as f64).min(x1 as f64) as u32;
+        let u1 = ((hi + margin - 0.5).floor() + 1.0)
+            .max(u0 as f64)
+            .min(x1 as f64) as u32;
+        (u0, u1)
+    }
+}
+
 /// The inward normals (world frame) of the four side planes of the
 /// pyramid of `window`'s rays, each plane through the camera's centre and
 /// one edge of the window (pixel edges, so every pixel centre's ray is
@@ -497,12 +599,16 @@ impl CpuRenderer {
         let reach = target.farthest_from(cam.pose.t) * (1.0 + 1e-4) + 1e-6;
         let others = Prepared::within_where(scene, cam, r, |id| !marked(id), reach);
         let rays = Rays::of(cam);
+        let spans = RowSpans::of(&target, cam);
         // One row: how many pixels show the target, and the ids nearer
         // than it by more than the depth tolerance.
         let row = |v: u32| {
             let mut seen = 0;
             let mut covering: Vec<u32> = Vec::new();
-            for u in r.x0..r.x1 {
+            let (u0, u1) = spans
+                .as_ref()
+                .map_or((r.x0, r.x1), |s| s.span(v, r.x0, r.x1));
+            for u in u0..u1 {
                 let (ray, max, per_m) = rays.pixel(u, v);
                 let Some(t) = target.nearest(&ray, max, rays.near, per_m) else {
                     continue;
@@ -602,8 +708,12 @@ impl IdRenderer for CpuRenderer {
         }
         let prep = Prepared::within(scene, cam, r);
         let rays = Rays::of(cam);
+        let spans = RowSpans::of(&prep, cam);
         let row = |v: u32| {
-            (r.x0..r.x1)
+            let (u0, u1) = spans
+                .as_ref()
+                .map_or((r.x0, r.x1), |s| s.span(v, r.x0, r.x1));
+            (u0..u1)
                 .filter(|&u| prep.cast(&rays, u, v).is_some())
                 .count()
         };
@@ -888,6 +998,85 @@ mod tests {
         let t = cylinder_toi(Vec3::new(0.0, 1.0, 0.0), -Vec3::Y, h, r, 10.0).expect("a hit");
         assert!((t - (1.0 - h)).abs() < 1e-6);
         assert!(cylinder_toi(Vec3::new(0.0, 1.0, 0.0), -Vec3::Y, h, r, 0.5).is_none());
+    }
+
+    /// Every pixel whose ray meets a part lies in its row's span, for one
+    /// or two parts (each box bounded alone) and for many (one box around
+    /// them), turned every way and seen from near and far; the spans leave
+    /// out a good share of the windows; and a span narrowed by a pixel and
+    /// a half loses pixels, so the check can fail.
+    #[test]
+    fn row_spans_hold_every_pixel_a_ray_meets() {
+        let mut rng = envision_interpreter::library::system::Rng::seeded(23);
+        let mut f = |lo: f64, hi: f64| lo + (hi - lo) * rng.float();
+        let (mut cast, mut skipped, mut lost) = (0usize, 0usize, 0usize);
+        for round in 0..60 {
+            let n = [1, 2, 5][round % 3];
+            let items = (0..n)
+                .map(|k| {
+                    let spec = match (round + k) % 3 {
+                        0 => ShapeSpec::Box(f(0.02, 0.4), f(0.02, 0.4), f(0.02, 0.4)),
+                        1 => ShapeSpec::Sphere(f(0.02, 0.2)),
+                        _ => ShapeSpec::Cylinder(f(0.02, 0.15), f(0.02, 0.4)),
+                    };
+                    let part = primitive_part(&spec, &Pose::IDENTITY).expect("a primitive");
+                    let q = rapier3d::glamx::DQuat::from_euler(
+                        rapier3d::glamx::EulerRot::XYZ,
+                        f(-3.2, 3.2),
+                        f(-3.2, 3.2),
+                        f(-3.2, 3.2),
+                    );
+                    // Round positions too: faces on the rows' centre lines.
+                    let mut at = DVec3::new(f(0.3, 3.0), f(-0.6, 0.6), f(-0.5, 0.5));
+                    if round % 4 == 0 {
+                        at = (at * 10.0).round() / 10.0;
+                    }
+                    RenderItem {
+                        body: BodyId::Object(k),
+                        geometry: Arc::new(Geometry::new(vec![part])),
+                        pose: Pose::new(
+                            at,
+                            if round % 5 == 0 {
+                                Default::default()
+                            } else {
+                                q
+                            },
+                        ),
+                        color: [0.5, 0.5, 0.5],
+                    }
+                })
+                .collect();
+            let s = Scene { items };
+            let c = cam(looking_at(
+                DVec3::new(f(-0.4, 0.2), f(-0.3, 0.3), f(-0.3, 0.3)),
+                DVec3::new(1.5, f(-0.4, 0.4), f(-0.3, 0.3)),
+            ));
+            let whole = rect(&c, None);
+            let prep = Prepared::new(&s);
+            let Some(spans) = RowSpans::of(&prep, &c) else {
+                continue;
+            };
+            let img = CpuRenderer.render_prepared(&prep, &c, None);
+            for v in 0..c.height {
+                let (u0, u1) = spans.span(v, whole.x0, whole.x1);
+                let (n0, n1) = spans.span_with(v, whole.x0, whole.x1, -1.5);
+                skipped += (c.width - (u1 - u0)) as usize;
+                for u in 0..c.width {
+                    if img.id(u, v) != BACKGROUND {
+                        cast += 1;
+                        assert!((u0..u1).contains(&u), "round {round}: ({u}, {v})");
+                        lost += usize::from(!(n0..n1).contains(&u));
+                    }
+                }
+            }
+            assert_eq!(
+                CpuRenderer.count_ids(&s, &c, whole),
+                img.ids.iter().filter(|&&i| i != BACKGROUND).count(),
+                "round {round}"
+            );
+        }
+        assert!(cast > 10_000 && skipped > 10 * cast, "{cast} {skipped}");
+        assert!(lost > 100, "{lost}");
     }
 
     #[test]
