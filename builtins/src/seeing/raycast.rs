@@ -220,14 +220,21 @@ impl Prepared {
     }
 }
 
-/// The rays of one camera's pixels, with what every pixel shares (the
-/// focal length, the image centre, the pose) worked out once: the same
-/// arithmetic as [`Camera::dir_cam`], so the same rays to the bit.
+/// The rays of one camera's pixels, with what every pixel shares worked
+/// out once: the camera's axes turned into the world and scaled by the
+/// focal length, so a pixel's direction is three multiply-adds (the
+/// direction [`Camera::dir_cam`] gives, turned by the pose, up to
+/// rounding) instead of a quaternion rotation and divisions per pixel.
 pub struct Rays {
-    f: f64,
+    /// World direction of one pixel step along the image's x ...
+    ex: DVec3,
+    /// ... and its y ...
+    ey: DVec3,
+    /// ... and of the optical axis (depth 1).
+    ez: DVec3,
     cx: f64,
     cy: f64,
-    pose: crate::pose::Pose,
+    eye: DVec3,
     near: f64,
     far: f64,
 }
@@ -235,11 +242,14 @@ pub struct Rays {
 impl Rays {
     /// The rays of `cam`.
     pub fn of(cam: &Camera) -> Rays {
+        let f = cam.focal();
         Rays {
-            f: cam.focal(),
+            ex: cam.pose.q * DVec3::new(1.0 / f, 0.0, 0.0),
+            ey: cam.pose.q * DVec3::new(0.0, 1.0 / f, 0.0),
+            ez: cam.pose.q * DVec3::Z,
             cx: cam.width as f64 / 2.0,
             cy: cam.height as f64 / 2.0,
-            pose: cam.pose,
+            eye: cam.pose.t,
             near: cam.near,
             far: cam.far,
         }
@@ -248,20 +258,17 @@ impl Rays {
     /// The ray of pixel `(u, v)`: a unit ray starting on the near plane,
     /// its length to the far plane, and metres of depth per metre along it.
     fn pixel(&self, u: u32, v: u32) -> (Ray, f32, f64) {
-        let d = DVec3::new(
-            (u as f64 + 0.5 - self.cx) / self.f,
-            (v as f64 + 0.5 - self.cy) / self.f,
-            1.0,
-        );
-        let len = d.length();
-        let dw: DVec3 = self.pose.q * d;
-        let start = self.pose.t + dw * self.near;
-        let dir = dw / len;
+        let dw =
+            self.ez + self.ex * (u as f64 + 0.5 - self.cx) + self.ey * (v as f64 + 0.5 - self.cy);
+        let len = dw.length();
+        let per_m = 1.0 / len;
+        let start = self.eye + dw * self.near;
+        let dir = dw * per_m;
         let ray = Ray::new(
             Vec3::new(start.x as f32, start.y as f32, start.z as f32),
             Vec3::new(dir.x as f32, dir.y as f32, dir.z as f32),
         );
-        (ray, ((self.far - self.near) * len) as f32, 1.0 / len)
+        (ray, ((self.far - self.near) * len) as f32, per_m)
     }
 }
 
