@@ -1,14 +1,19 @@
 //! The CPU id renderer: one ray through the centre of each pixel, cast
-//! against the scene's parry shapes over a BVH of their parts.
+//! against the scene's parts over a BVH of their boxes.
 //!
 //! Every part of every item gets a leaf in a parry [`Bvh`] (its world
-//! AABB), so a ray visits only the parts whose boxes it crosses, nearest
-//! first. A render of a window (an object's projected box, what every
+//! AABB, padded by micrometres), so a ray visits only the parts whose boxes
+//! it crosses, nearest first; a scene of one or two parts skips the walk
+//! and tries each. Boxes, balls and cylinders are cast in closed form in
+//! the part's frame (parry's GJK cast of a cylinder lands millimetres off
+//! near the rim; the closed forms are also several times cheaper), meshes
+//! by parry. A render of a window (an object's projected box, what every
 //! visibility question asks for) first leaves out the parts whose boxes lie
 //! outside the window's pyramid of rays ([`Prepared::within`]), which no
 //! ray of it could meet. Counting a target's pixels casts, in each row,
 //! only the stretch where the image of the target's box lies
-//! ([`RowSpans`]): the rest of the row's rays would miss that box. A ray starts on the near plane (geometry nearer than `near` is
+//! ([`RowSpans`]): the rest of the row's rays would miss that box. A ray
+//! starts on the near plane (geometry nearer than `near` is
 //! clipped away, as a rasteriser clips it) and ends on the far plane; it is
 //! cast with `solid = false`, so a ray that starts inside a body sees that
 //! body's inside faces (no culling, as the GPU back end draws both faces).
@@ -21,7 +26,7 @@ use super::image::{IdImage, PixelRect, BACKGROUND};
 use super::scene::Scene;
 use super::visibility::{depth_tolerance, TargetPixels};
 use super::IdRenderer;
-use rapier3d::glamx::{DVec3, Pose3, Vec3};
+use rapier3d::glamx::{DVec3, Pose3, Vec3, Vec3A};
 use rapier3d::parry::bounding_volume::{Aabb, BoundingVolume};
 use rapier3d::parry::partitioning::{Bvh, BvhBuildStrategy};
 use rapier3d::parry::query::Ray;
@@ -39,11 +44,75 @@ struct Placed {
     id: u32,
     pose: Pose3,
     shape: SharedShape,
-    /// `(half height, radius)` of a cylinder, cast analytically: parry
+    /// How the part is cast.
+    form: Form,
+    /// The world-to-part rotation as rows (a ray is turned into the part's
+    /// frame by one matrix product, cheaper than a quaternion's) ...
+    rows: [Vec3A; 3],
+    /// ... about the part's origin.
+    origin: Vec3A,
+}
+
+/// How a part is cast: the primitives in closed form in the part's frame,
+/// anything else (meshes) by parry.
+#[derive(Clone, Copy, Debug)]
+enum Form {
+    /// A cylinder about the part's y axis, `(half height, radius)`. parry
     /// casts cylinders by GJK, whose hits near the rim land millimetres
-    /// outside the shape (a cup's side seen through the counter it
-    /// stands on).
-    cylinder: Option<(f32, f32)>,
+    /// outside the shape (a cup's side seen through the counter it stands
+    /// on).
+    Cylinder(f32, f32),
+    /// A box of these half extents.
+    Cuboid(Vec3),
+    /// A ball of this radius about the part's origin.
+    Ball(f32),
+    /// parry's own ray cast.
+    Parry,
+}
+
+impl Placed {
+    fn new(id: u32, pose: Pose3, shape: SharedShape) -> Placed {
+        let form = if let Some(c) = shape.as_cylinder() {
+            Form::Cylinder(c.half_height, c.radius)
+        } else if let Some(c) = shape.as_cuboid() {
+            Form::Cuboid(c.half_extents)
+        } else if let Some(b) = shape.as_ball() {
+            Form::Ball(b.radius)
+        } else {
+            Form::Parry
+        };
+        let m = rapier3d::glamx::Mat3::from_quat(pose.rotation);
+        Placed {
+            id,
+            pose,
+            shape,
+            form,
+            rows: [m.x_axis.into(), m.y_axis.into(), m.z_axis.into()],
+            origin: pose.translation.into(),
+        }
+    }
+
+    /// A point or direction in the part's frame.
+    #[inline]
+    fn local(&self, v: Vec3A) -> Vec3 {
+        Vec3::new(
+            self.rows[0].dot(v),
+            self.rows[1].dot(v),
+            self.rows[2].dot(v),
+        )
+    }
+
+    /// The box the BVH and the culls test a ray against first: the part's
+    /// box widened by a few micrometres (1e-5 of its distance from the
+    /// world's origin, plus 1e-5 m), far above the rounding of the closed
+    /// forms, so a ray that meets the part always meets its box and every
+    /// path (BVH or not) finds the same hits.
+    fn padded_box(&self) -> Aabb {
+        let b = self.shape.compute_aabb(&self.pose);
+        let size = b.mins.abs().max(b.maxs.abs()).max_element();
+        let pad = Vec3::splat(1e-5 * (1.0 + size));
+        Aabb::new(b.mins - pad, b.maxs + pad)
+    }
 }
 
 /// A scene made ready for ray casting.
@@ -73,18 +142,11 @@ impl Prepared {
         let mut parts = Vec::new();
         for (k, it) in scene.items.iter().enumerate() {
             for p in &it.geometry.parts {
-                parts.push(Placed {
-                    id: k as u32 + 1,
-                    pose: it.pose.compose(&p.local).to_f32(),
-                    shape: p.shape.clone(),
-                    cylinder: p.shape.as_cylinder().map(|c| (c.half_height, c.radius)),
-                });
+                let pose = it.pose.compose(&p.local).to_f32();
+                parts.push(Placed::new(k as u32 + 1, pose, p.shape.clone()));
             }
         }
-        let boxes: Vec<_> = parts
-            .iter()
-            .map(|p| p.shape.compute_aabb(&p.pose))
-            .collect();
+        let boxes: Vec<_> = parts.iter().map(Placed::padded_box).collect();
         let bvh = Bvh::from_leaves(BvhBuildStrategy::Binned, &boxes);
         Prepared { bvh, parts, boxes }
     }
@@ -122,18 +184,14 @@ impl Prepared {
             }
             for p in &it.geometry.parts {
                 let pose = it.pose.compose(&p.local).to_f32();
-                let b = p.shape.compute_aabb(&pose);
+                let part = Placed::new(k as u32 + 1, pose, p.shape.clone());
+                let b = part.padded_box();
                 if !box_meets(&planes, eye, b.mins, b.maxs) || nearest(eye, b.mins, b.maxs) > reach
                 {
                     continue;
                 }
                 boxes.push(b);
-                parts.push(Placed {
-                    id: k as u32 + 1,
-                    pose,
-                    shape: p.shape.clone(),
-                    cylinder: p.shape.as_cylinder().map(|c| (c.half_height, c.radius)),
-                });
+                parts.push(part);
             }
         }
         let bvh = Bvh::from_leaves(BvhBuildStrategy::Binned, &boxes);
@@ -171,6 +229,41 @@ impl Prepared {
         if self.parts.is_empty() {
             return None;
         }
+        if self.parts.len() <= DIRECT_PARTS {
+            self.nearest_each(ray, max, near, per_m)
+        } else {
+            self.nearest_bvh(ray, max, near, per_m)
+        }
+    }
+
+    /// [`Prepared::nearest`] trying every part in turn: the closed forms
+    /// cost what a box test does, and every hit lies inside its padded
+    /// box, so this finds what the BVH walk finds.
+    fn nearest_each(&self, ray: &Ray, max: f32, near: f64, per_m: f64) -> Option<Hit> {
+        {
+            let mut best: Option<(f32, u32, usize)> = None;
+            for (k, p) in self.parts.iter().enumerate() {
+                let limit = best.map_or(max, |b| b.0);
+                if let Some(t) = p.cast(ray, limit) {
+                    if best.is_none_or(|(bt, bid, _)| t < bt || (t == bt && p.id < bid)) {
+                        best = Some((t, p.id, k));
+                    }
+                }
+            }
+            best.map(|(toi, id, part)| Hit {
+                id,
+                depth: (near + toi as f64 * per_m) as f32,
+                part,
+                toi,
+            })
+        }
+    }
+
+    /// [`Prepared::nearest`] over the BVH, nearest boxes first.
+    fn nearest_bvh(&self, ray: &Ray, max: f32, near: f64, per_m: f64) -> Option<Hit> {
+        if self.parts.is_empty() {
+            return None;
+        }
         let best: StdCell<Option<(f32, u32, usize)>> = StdCell::new(None);
         self.bvh.cast_ray(ray, max, |leaf, so_far| {
             let p = self.parts.get(leaf as usize)?;
@@ -196,8 +289,8 @@ impl Prepared {
     pub fn normal(&self, rays: &Rays, u: u32, v: u32, h: &Hit) -> Vec3 {
         let (ray, _, _) = rays.pixel(u, v);
         let p = &self.parts[h.part];
-        let n = match p.cylinder {
-            Some((hh, r)) => {
+        let n = match p.form {
+            Form::Cylinder(hh, r) => {
                 let q = p.pose.inverse_transform_point(ray.point_at(h.toi));
                 let local = if q.y.abs() >= hh * (1.0 - 1e-4) && q.x * q.x + q.z * q.z < r * r {
                     Vec3::new(0.0, q.y.signum(), 0.0)
@@ -206,7 +299,7 @@ impl Prepared {
                 };
                 p.pose.transform_vector(local)
             }
-            None => p
+            _ => p
                 .shape
                 .cast_ray_and_get_normal(&p.pose, &ray, h.toi + 1e-3, false)
                 .map(|i| i.normal)
@@ -372,6 +465,11 @@ impl RowSpans {
     }
 }
 
+/// Up to how many parts [`Prepared::nearest`] casts each in turn instead
+/// of walking the BVH (whose set-up per ray costs more than a few closed
+/// forms).
+const DIRECT_PARTS: usize = 2;
+
 /// The inward normals (world frame) of the four side planes of the
 /// pyramid of `window`'s rays, each plane through the camera's centre and
 /// one edge of the window (pixel edges, so every pixel centre's ray is
@@ -421,54 +519,104 @@ fn box_meets(planes: &[DVec3; 4], o: DVec3, lo: Vec3, hi: Vec3) -> bool {
 }
 
 impl Placed {
-    /// The first crossing of the part's surface along `ray` within `max`.
+    /// The first crossing of the part's surface along `ray` within `max`
+    /// (from inside, the way out: rays are cast with `solid = false`).
+    #[inline]
     fn cast(&self, ray: &Ray, max: f32) -> Option<f32> {
-        match self.cylinder {
-            Some((h, r)) => {
-                let o = self.pose.inverse_transform_point(ray.origin);
-                let d = self.pose.inverse_transform_vector(ray.dir);
-                cylinder_toi(o, d, h, r, max)
+        let (ro, rd) = (Vec3A::from(ray.origin), Vec3A::from(ray.dir));
+        match self.form {
+            Form::Cylinder(h, r) => {
+                cylinder_toi(self.local(ro - self.origin), self.local(rd), h, r, max)
             }
-            None => self.shape.cast_ray(&self.pose, ray, max, false),
+            Form::Cuboid(half) => {
+                cuboid_toi(self.local(ro - self.origin), self.local(rd), half, max)
+            }
+            Form::Ball(r) => ball_toi((ro - self.origin).into(), ray.dir, r, max),
+            Form::Parry => self.shape.cast_ray(&self.pose, ray, max, false),
         }
     }
 }
 
 /// The first `t` in `[0, max]` where `o + t d` crosses the surface of the
+/// box `[-half, half]` (from inside, where it leaves).
+pub fn cuboid_toi(o: Vec3, d: Vec3, half: Vec3, max: f32) -> Option<f32> {
+    let (mut enter, mut exit) = (f32::NEG_INFINITY, f32::INFINITY);
+    for k in 0..3 {
+        let (ok, dk, hk) = (o[k], d[k], half[k]);
+        if dk.abs() < 1e-12 {
+            // Parallel to the slab: inside it or never in the box.
+            if ok.abs() > hk {
+                return None;
+            }
+            continue;
+        }
+        let inv = 1.0 / dk;
+        let (a, b) = ((-hk - ok) * inv, (hk - ok) * inv);
+        let (lo, hi) = if a <= b { (a, b) } else { (b, a) };
+        enter = enter.max(lo);
+        exit = exit.min(hi);
+    }
+    if exit < enter || exit < 0.0 {
+        return None;
+    }
+    let t = if enter >= 0.0 { enter } else { exit };
+    (t <= max).then_some(t)
+}
+
+/// The first `t` in `[0, max]` where `o + t d` (d of unit length) crosses
+/// the sphere of radius `r` about the origin.
+pub fn ball_toi(o: Vec3, d: Vec3, r: f32, max: f32) -> Option<f32> {
+    // From the point of the line nearest the centre (no cancellation of
+    // two large squares when the ball is small and far).
+    let dd = d.dot(d);
+    let tc = -o.dot(d) / dd;
+    let e = o + d * tc;
+    let disc = (r * r - e.dot(e)) / dd;
+    if disc < 0.0 {
+        return None;
+    }
+    let s = disc.sqrt();
+    let t = if tc - s >= 0.0 { tc - s } else { tc + s };
+    (t >= 0.0 && t <= max).then_some(t)
+}
+
+/// The first `t` in `[0, max]` where `o + t d` crosses the surface of the
 /// cylinder about y with half height `h` and radius `r` (side or caps).
 pub fn cylinder_toi(o: Vec3, d: Vec3, h: f32, r: f32, max: f32) -> Option<f32> {
-    let mut best: Option<f32> = None;
-    let mut take = |t: f32| {
-        if (0.0..=max).contains(&t) && best.is_none_or(|b| t < b) {
-            best = Some(t);
-        }
-    };
-    // The side: (ox + t dx)^2 + (oz + t dz)^2 = r^2 with |y| <= h.
+    // Where the line runs between the caps' planes ...
+    let (mut enter, mut exit);
+    if d.y.abs() > 1e-12 {
+        let inv = 1.0 / d.y;
+        let (a, b) = ((-h - o.y) * inv, (h - o.y) * inv);
+        (enter, exit) = if a <= b { (a, b) } else { (b, a) };
+    } else if o.y.abs() > h {
+        return None;
+    } else {
+        (enter, exit) = (f32::NEG_INFINITY, f32::INFINITY);
+    }
+    // ... and inside the side's infinite cylinder:
+    // (ox + t dx)^2 + (oz + t dz)^2 <= r^2.
     let a = d.x * d.x + d.z * d.z;
+    let c = o.x * o.x + o.z * o.z - r * r;
     if a > 1e-12 {
         let b = o.x * d.x + o.z * d.z;
-        let c = o.x * o.x + o.z * o.z - r * r;
         let disc = b * b - a * c;
-        if disc >= 0.0 {
-            let s = disc.sqrt();
-            for t in [(-b - s) / a, (-b + s) / a] {
-                if (o.y + t * d.y).abs() <= h {
-                    take(t);
-                }
-            }
+        if disc < 0.0 {
+            return None;
         }
+        let s = disc.sqrt();
+        let inv = 1.0 / a;
+        enter = enter.max((-b - s) * inv);
+        exit = exit.min((-b + s) * inv);
+    } else if c > 0.0 {
+        return None;
     }
-    // The caps: y = +-h with x^2 + z^2 <= r^2.
-    if d.y.abs() > 1e-12 {
-        for y in [-h, h] {
-            let t = (y - o.y) / d.y;
-            let (x, z) = (o.x + t * d.x, o.z + t * d.z);
-            if x * x + z * z <= r * r {
-                take(t);
-            }
-        }
+    // The first crossing: the way in, or from inside the way out.
+    if exit < enter || exit < 0.0 {
+        return None;
     }
-    best
+    let t = if enter >= 0.0 { enter } else { exit };
+    (t <= max).then_some(t)
 }
 
 /// The rows of `window` (the whole image without one), clamped.
@@ -1005,6 +1153,106 @@ mod tests {
         let t = cylinder_toi(Vec3::new(0.0, 1.0, 0.0), -Vec3::Y, h, r, 10.0).expect("a hit");
         assert!((t - (1.0 - h)).abs() < 1e-6);
         assert!(cylinder_toi(Vec3::new(0.0, 1.0, 0.0), -Vec3::Y, h, r, 0.5).is_none());
+    }
+
+    /// The closed forms of boxes and balls find parry's hits (cylinders
+    /// have their own test above), and trying every part in turn finds
+    /// exactly what the BVH walk finds (same part, same distance to the
+    /// bit), for scenes of every size: the padded boxes never turn a hit
+    /// away.
+    #[test]
+    fn closed_forms_match_parry_and_the_bvh_walk() {
+        let mut rng = envision_interpreter::library::system::Rng::seeded(31);
+        let mut f = |lo: f64, hi: f64| lo + (hi - lo) * rng.float();
+        let (mut hits, mut walks, mut close, mut odd) = (0usize, 0usize, 0usize, 0usize);
+        for round in 0..40 {
+            let n = 1 + round % 7;
+            let items: Vec<RenderItem> = (0..n)
+                .map(|k| {
+                    let spec = match (round + k) % 3 {
+                        0 => ShapeSpec::Box(f(0.02, 0.5), f(0.02, 0.5), f(0.02, 0.5)),
+                        1 => ShapeSpec::Sphere(f(0.02, 0.3)),
+                        _ => ShapeSpec::Cylinder(f(0.02, 0.2), f(0.02, 0.5)),
+                    };
+                    let part = primitive_part(&spec, &Pose::IDENTITY).expect("a primitive");
+                    let q = rapier3d::glamx::DQuat::from_euler(
+                        rapier3d::glamx::EulerRot::XYZ,
+                        f(-3.2, 3.2),
+                        f(-3.2, 3.2),
+                        f(-3.2, 3.2),
+                    );
+                    let mut at = DVec3::new(f(-1.0, 1.0), f(-1.0, 1.0), f(-1.0, 1.0));
+                    if round % 4 == 0 {
+                        at = (at * 10.0).round() / 10.0;
+                    }
+                    RenderItem {
+                        body: BodyId::Object(k),
+                        geometry: Arc::new(Geometry::new(vec![part])),
+                        pose: Pose::new(at, q),
+                        color: [0.5, 0.5, 0.5],
+                    }
+                })
+                .collect();
+            let prep = Prepared::new(&Scene { items });
+            for _ in 0..400 {
+                // From outside and from inside the parts, aimed near them.
+                let o = Vec3::new(
+                    f(-2.5, 2.5) as f32,
+                    f(-2.5, 2.5) as f32,
+                    f(-2.5, 2.5) as f32,
+                );
+                let aim = prep.parts[(f(0.0, n as f64) as usize).min(n - 1)].origin;
+                let jitter = Vec3::new(
+                    f(-0.3, 0.3) as f32,
+                    f(-0.3, 0.3) as f32,
+                    f(-0.3, 0.3) as f32,
+                );
+                let dir = (Vec3::from(aim) + jitter - o).normalize();
+                let ray = Ray::new(o, dir);
+                for p in &prep.parts {
+                    if let Form::Cuboid(_) | Form::Ball(_) = p.form {
+                        let ours = p.cast(&ray, 10.0);
+                        let theirs = p.shape.cast_ray(&p.pose, &ray, 10.0, false);
+                        // How far a point of the ray is from the surface.
+                        let off = |t: f32| {
+                            let q = p.local(Vec3A::from(ray.point_at(t)) - p.origin);
+                            match p.form {
+                                Form::Ball(r) => (q.length() - r).abs(),
+                                Form::Cuboid(h) => (q.abs() - h).max_element().abs(),
+                                _ => 0.0,
+                            }
+                        };
+                        match (ours, theirs) {
+                            (Some(a), Some(b)) => {
+                                // A grazing ray's distance is ill-conditioned:
+                                // both points on the surface is what counts.
+                                assert!(off(a) < 2e-5, "round {round}: {a} {:?}", p.form);
+                                assert!((a - b).abs() < 1e-2, "round {round}: {a} {b}");
+                                hits += 1;
+                                close += usize::from((a - b).abs() < 1e-4);
+                            }
+                            (None, None) => {}
+                            (Some(a), None) => {
+                                assert!(off(a) < 2e-5, "round {round}: {a} {:?}", p.form);
+                                odd += 1;
+                            }
+                            (None, Some(_)) => odd += 1,
+                        }
+                    }
+                }
+                let each = prep.nearest_each(&ray, 10.0, 0.0, 1.0);
+                let walk = prep.nearest_bvh(&ray, 10.0, 0.0, 1.0);
+                let key = |h: Option<Hit>| h.map(|h| (h.id, h.part, h.toi.to_bits()));
+                assert_eq!(key(each), key(walk), "round {round}");
+                walks += usize::from(walk.is_some());
+            }
+        }
+        assert!(hits > 2000 && walks > 3000, "{hits} {walks}");
+        // Nearly all agree to 0.1 mm; the rest graze.
+        assert!(
+            close * 100 > hits * 99 && odd * 200 < hits,
+            "{close} {odd} {hits}"
+        );
     }
 
     /// Every pixel whose ray meets a part lies in its row's span, for one
