@@ -487,21 +487,22 @@ fn change_model<T: Copy + Send + 'static>(
 ) {
     let md = ws(m).worlds[cur].model_mut(k);
     let name = md.name;
+    let before = trail.then(|| md.state());
     let Some(s) = slot(md) else {
         return;
     };
     let old = std::mem::replace(s, value);
     md.update();
-    if !trail {
+    let Some(before) = before else {
         return;
-    }
+    };
     m.push_undo(Box::new(move |m: &mut Machine| {
         if let Some(w) = m.ext::<WorldState>().worlds.get_mut(cur) {
             if let Some(k) = w.find_model(name) {
                 let md = w.model_mut(k);
                 if let Some(s) = slot(md) {
                     *s = old;
-                    md.update();
+                    md.restore_links(before);
                 }
             }
         }

@@ -231,6 +231,7 @@ pub fn set_joints(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     let md = ws(m).worlds[cur].model_mut(k);
     let name = md.name;
     let old: Vec<(usize, f64)> = pairs.iter().map(|&(j, _)| (j, md.joints[j])).collect();
+    let before = md.state();
     for &(j, v) in &pairs {
         md.joints[j] = v;
     }
@@ -245,7 +246,7 @@ pub fn set_joints(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
                         *x = v;
                     }
                 }
-                md.update();
+                md.restore_links(before);
             }
         }
     }));

@@ -511,6 +511,7 @@ fn look_at(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     let md = ws(m).worlds[cur].model_mut(r);
     let name = md.name;
     let old: Vec<(usize, f64)> = cam.joints.iter().map(|&j| (j, md.joints[j])).collect();
+    let before = md.state();
     cam.write(md, &q);
     m.push_undo(Box::new(move |m: &mut Machine| {
         if let Some(w) = m.ext::<WorldState>().worlds.get_mut(cur) {
@@ -522,7 +523,7 @@ fn look_at(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
                         *x = v;
                     }
                 }
-                md.update();
+                md.restore_links(before);
             }
         }
     }));

@@ -69,6 +69,14 @@ impl Object {
     }
 }
 
+/// A model's state saved by [`Model::state`].
+pub struct ModelState {
+    def: Arc<ModelDef>,
+    base: Pose,
+    joints: Vec<f64>,
+    links: Vec<Pose>,
+}
+
 /// An articulated model placed in a world.
 #[derive(Clone)]
 pub struct Model {
@@ -114,6 +122,37 @@ impl Model {
         self.links = self.def.forward_kinematics(&self.base, &self.joints);
     }
 
+    /// What the model is now (its file, base, joints and links), to come
+    /// back to on backtracking without recomputing the links.
+    pub fn state(&self) -> ModelState {
+        ModelState {
+            def: self.def.clone(),
+            base: self.base,
+            joints: self.joints.clone(),
+            links: self.links.clone(),
+        }
+    }
+
+    /// After a change was undone: the links of `before` when the model's
+    /// file, base and joints are those of `before` again (to the bit), so
+    /// its links are too; otherwise (something not undone changed the
+    /// model meanwhile) the links recomputed.
+    pub fn restore_links(&mut self, before: ModelState) {
+        let same = Arc::ptr_eq(&self.def, &before.def)
+            && self.base == before.base
+            && self.joints.len() == before.joints.len()
+            && self
+                .joints
+                .iter()
+                .zip(&before.joints)
+                .all(|(a, b)| a.to_bits() == b.to_bits());
+        if same {
+            self.links = before.links;
+        } else {
+            self.update();
+        }
+    }
+
     /// The box around every link with collision geometry.
     pub fn world_box(&self) -> Bbox {
         let mut b = Bbox::EMPTY;
@@ -123,5 +162,40 @@ impl Model {
             }
         }
         b
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kinematics::chain::tests::kb_pr2;
+
+    /// Undoing a change puts back the saved links only when base and
+    /// joints are back where they were: then they equal a fresh forward
+    /// kinematics; after a change that was not undone, they are recomputed.
+    #[test]
+    fn restored_links_are_those_of_the_restored_joints() {
+        let def = kb_pr2();
+        let mut md = Model::new(Atom::new("pr2"), def.clone(), Pose::IDENTITY);
+        let moving: Vec<usize> = (0..def.joints.len())
+            .filter(|&j| def.joints[j].limited())
+            .take(6)
+            .collect();
+        assert!(moving.len() == 6);
+        for keep_other in [false, true] {
+            let before = md.state();
+            let old = md.joints[moving[0]];
+            md.joints[moving[0]] = old + 0.2;
+            md.update();
+            if keep_other {
+                // A change nobody undoes (a non-backtrackable write).
+                md.joints[moving[5]] += 0.1;
+                md.update();
+            }
+            md.joints[moving[0]] = old;
+            md.restore_links(before);
+            let fresh = def.forward_kinematics(&md.base, &md.joints);
+            assert_eq!(md.links, fresh, "keep_other {keep_other}");
+        }
     }
 }
