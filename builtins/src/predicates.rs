@@ -372,7 +372,7 @@ fn place(m: &mut Machine, args: &[Cell], trail: bool) -> PResult<bool> {
             }
             ws(m).worlds[cur].set_object_pose(i, p);
         }
-        Target::Model(k) => change_model(m, cur, k, trail, p, |md| Some(&mut md.base)),
+        Target::Model(k) => change_model(m, cur, k, trail, None, p, |md| Some(&mut md.base)),
         Target::Link(..) => return Err(link_denied(m, "modify", args[0])),
     }
     Ok(true)
@@ -469,12 +469,14 @@ fn move_joint(m: &mut Machine, args: &[Cell], trail: bool) -> PResult<bool> {
             .compound(atoms::DOMAIN_ERROR, &[lim, m.deref(args[2])]);
         return Err(terms::custom_error(m, f));
     }
-    change_model(m, cur, k, trail, v, move |md| md.joints.get_mut(ji));
+    change_model(m, cur, k, trail, Some(ji), v, move |md| {
+        md.joints.get_mut(ji)
+    });
     Ok(true)
 }
 
-/// Put `value` into the `slot` of model `k` of world `cur` (its base, one
-/// joint) and update its link poses; with `trail`, the old value goes back
+/// Put `value` into the `slot` of model `k` of world `cur` (its base, or
+/// the one joint `joint` names) and update its link poses; with `trail`, the old value goes back
 /// on backtracking, into the slot of the model found again by name (it may
 /// have been replaced since; a slot that is gone is left alone).
 fn change_model<T: Copy + Send + 'static>(
@@ -482,6 +484,7 @@ fn change_model<T: Copy + Send + 'static>(
     cur: usize,
     k: usize,
     trail: bool,
+    joint: Option<usize>,
     value: T,
     slot: impl Fn(&mut Model) -> Option<&mut T> + Send + 'static,
 ) {
@@ -492,7 +495,10 @@ fn change_model<T: Copy + Send + 'static>(
         return;
     };
     let old = std::mem::replace(s, value);
-    md.update();
+    match joint {
+        Some(j) => md.update_joints(&[j]),
+        None => md.update(),
+    }
     let Some(before) = before else {
         return;
     };

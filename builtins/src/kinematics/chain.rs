@@ -440,7 +440,7 @@ impl Chain {
                 *x = v;
             }
         }
-        model.update();
+        model.update_joints(&self.joints);
     }
 
     /// The world pose of the base link in `model` now.

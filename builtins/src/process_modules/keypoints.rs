@@ -235,7 +235,8 @@ pub fn set_joints(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     for &(j, v) in &pairs {
         md.joints[j] = v;
     }
-    md.update();
+    let changed: Vec<usize> = pairs.iter().map(|&(j, _)| j).collect();
+    md.update_joints(&changed);
     m.push_undo(Box::new(move |m: &mut Machine| {
         if let Some(w) = m.ext::<WorldState>().worlds.get_mut(cur) {
             // By name and checked: the model may have been replaced since.

@@ -122,6 +122,26 @@ impl Model {
         self.links = self.def.forward_kinematics(&self.base, &self.joints);
     }
 
+    /// [`Model::update`] after a change of the joints `changed` alone: only
+    /// the links below them (and below the joints that mimic them) are
+    /// recomputed, the same arithmetic from the same parents, so the poses
+    /// are those `update` gives (a head turned costs the head's links, not
+    /// the robot's).
+    pub fn update_joints(&mut self, changed: &[usize]) {
+        let def = &self.def;
+        let mut dirty = vec![false; def.links.len()];
+        for &j in &def.order {
+            let jd = &def.joints[j];
+            let moved = changed.contains(&j)
+                || jd.mimic.is_some_and(|(src, _, _)| changed.contains(&src))
+                || dirty[jd.parent];
+            if moved {
+                dirty[jd.child] = true;
+            }
+        }
+        def.forward_kinematics_of(&mut self.links, &self.joints, |l| dirty[l]);
+    }
+
     /// What the model is now (its file, base, joints and links), to come
     /// back to on backtracking without recomputing the links.
     pub fn state(&self) -> ModelState {
@@ -197,5 +217,46 @@ mod tests {
             let fresh = def.forward_kinematics(&md.base, &md.joints);
             assert_eq!(md.links, fresh, "keep_other {keep_other}");
         }
+    }
+
+    /// Recomputing the links below the changed joints gives every link the
+    /// pose a full recomputation gives, to the bit, whichever joints change
+    /// (mimic joints and their sources included); a change left out of the
+    /// list leaves its links stale, so the check can fail.
+    #[test]
+    fn updating_the_changed_joints_equals_updating_all() {
+        let def = kb_pr2();
+        let mut rng = envision_interpreter::library::system::Rng::seeded(5);
+        let mut md = Model::new(
+            Atom::new("pr2"),
+            def.clone(),
+            Pose::from_xyz(0.4, -1.0, 0.0),
+        );
+        let movable: Vec<usize> = (0..def.joints.len())
+            .filter(|&j| def.joints[j].limited() || def.joints[j].mimic.is_some())
+            .collect();
+        assert!(def.joints.iter().any(|j| j.mimic.is_some()));
+        let mut stale = 0;
+        for round in 0..60 {
+            let changed: Vec<usize> = (0..1 + round % 4)
+                .map(|_| movable[(rng.float() * movable.len() as f64) as usize % movable.len()])
+                .collect();
+            for &j in &changed {
+                let jd = &def.joints[j];
+                md.joints[j] = jd.lower + rng.float() * (jd.upper - jd.lower).min(6.0);
+            }
+            let mut partial = md.clone();
+            partial.update_joints(&changed);
+            md.update();
+            assert_eq!(partial.links, md.links, "round {round}: {changed:?}");
+            // Leave the last one out: its links keep their old poses.
+            let j = changed[changed.len() - 1];
+            md.joints[j] += 0.3;
+            let mut wrong = md.clone();
+            wrong.update_joints(&changed[..changed.len() - 1]);
+            md.update();
+            stale += usize::from(wrong.links != md.links);
+        }
+        assert!(stale > 25, "{stale}");
     }
 }
