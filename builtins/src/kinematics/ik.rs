@@ -360,15 +360,18 @@ fn error(tip: &Pose, target: &Pose, mode: IkMode) -> ([f64; 6], f64, f64) {
 
 /// `J Jᵀ` over the columns not frozen.
 fn gram(cols: &[[f64; 6]], frozen: &[bool]) -> Matrix6<f64> {
+    // The upper triangle only: entry (i, j) sums the same products in
+    // the same order as (j, i), so mirroring it gives the same matrix.
     let mut g = [[0.0f64; 6]; 6];
     for (c, _) in cols.iter().zip(frozen).filter(|(_, f)| !**f) {
-        for (gj, &cj) in g.iter_mut().zip(c) {
-            for (x, &ci) in gj.iter_mut().zip(c) {
-                *x += ci * cj;
+        for j in 0..6 {
+            let cj = c[j];
+            for i in 0..=j {
+                g[j][i] += c[i] * cj;
             }
         }
     }
-    Matrix6::from_fn(|i, j| g[j][i])
+    Matrix6::from_fn(|i, j| if i <= j { g[j][i] } else { g[i][j] })
 }
 
 #[inline]

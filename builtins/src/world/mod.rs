@@ -190,7 +190,9 @@ impl World {
 
     /// Every body with geometry: objects first, then links.
     pub fn bodies(&self) -> Vec<BodyId> {
-        let mut v: Vec<BodyId> = (0..self.objects.len()).map(BodyId::Object).collect();
+        let links: usize = self.models.iter().map(|md| md.def.links.len()).sum();
+        let mut v: Vec<BodyId> = Vec::with_capacity(self.objects.len() + links);
+        v.extend((0..self.objects.len()).map(BodyId::Object));
         for (m, md) in self.models.iter().enumerate() {
             for (l, ld) in md.def.links.iter().enumerate() {
                 if ld.geometry.is_some() {
