@@ -250,9 +250,7 @@ impl Default for ArithCtx {
     /// An engine's context: the generator starts from a fixed seed so that
     /// a run is reproducible (`set_random(seed(N))` reseeds it).
     fn default() -> ArithCtx {
-        let mut c = ArithCtx::new();
-        c.rng = Rng::seeded(DEFAULT_SEED);
-        c
+        ArithCtx::placeholder()
     }
 }
 
@@ -260,6 +258,21 @@ impl Default for ArithCtx {
 pub const DEFAULT_SEED: u64 = 0x5EED_E7A1_0000_0001;
 
 impl ArithCtx {
+    /// A context to leave in an engine's place while its own is moved out
+    /// for an evaluation: SWI's default flags and a fixed seed, without
+    /// [`ArithCtx::new`]'s read of the clock and the hash randomness.
+    pub fn placeholder() -> ArithCtx {
+        ArithCtx {
+            rng: Rng::seeded(DEFAULT_SEED),
+            prefer_rationals: false,
+            iso: false,
+            cputime: process_cputime,
+            realtime: unix_seconds,
+            tasks: Vec::new(),
+            vals: Vec::new(),
+        }
+    }
+
     /// A context with SWI's default flags, the process clocks and a randomly
     /// seeded generator.
     pub fn new() -> ArithCtx {
