@@ -646,12 +646,14 @@ fn min_rows(r: PixelRect) -> usize {
     MIN_TASK_PIXELS.div_ceil(w)
 }
 
-/// Is the window big enough to share out (two tasks' worth)? Below that
-/// the calling thread casts alone: handing a job to rayon's pool and
-/// waiting for it costs more than a few hundred rays when the cores are
-/// busy.
+/// Is the window big enough to share out (two tasks' worth), and is there
+/// a second thread to share it with? Otherwise the calling thread casts
+/// alone: handing a job to rayon's pool and waiting for it costs more than
+/// a few hundred rays when the cores are busy, and gains nothing from a
+/// pool of one (`RAYON_NUM_THREADS=1`).
 fn parallel(r: PixelRect) -> bool {
     ((r.x1 - r.x0) as usize) * ((r.y1 - r.y0) as usize) >= 2 * MIN_TASK_PIXELS
+        && rayon::current_num_threads() > 1
 }
 
 /// `row` of every row of `r`, in order: shared out between threads when
