@@ -928,6 +928,26 @@ mod tests {
         }
     }
 
+    /// A part of `spec` at `at`, turned by three random angles drawn from
+    /// `f` (drawn, but not applied, when `plain`).
+    fn turned_item(
+        spec: ShapeSpec,
+        at: DVec3,
+        plain: bool,
+        k: usize,
+        f: &mut impl FnMut(f64, f64) -> f64,
+    ) -> RenderItem {
+        let part = primitive_part(&spec, &Pose::IDENTITY).expect("a primitive");
+        let (a, b, c) = (f(-3.2, 3.2), f(-3.2, 3.2), f(-3.2, 3.2));
+        let q = rapier3d::glamx::DQuat::from_euler(rapier3d::glamx::EulerRot::XYZ, a, b, c);
+        RenderItem {
+            body: BodyId::Object(k),
+            geometry: Arc::new(Geometry::new(vec![part])),
+            pose: Pose::new(at, if plain { Default::default() } else { q }),
+            color: [0.5, 0.5, 0.5],
+        }
+    }
+
     fn cam(pose: Pose) -> Camera {
         Camera::cram(pose)
     }
@@ -1176,23 +1196,11 @@ mod tests {
                         1 => ShapeSpec::Sphere(f(0.02, 0.3)),
                         _ => ShapeSpec::Cylinder(f(0.02, 0.2), f(0.02, 0.5)),
                     };
-                    let part = primitive_part(&spec, &Pose::IDENTITY).expect("a primitive");
-                    let q = rapier3d::glamx::DQuat::from_euler(
-                        rapier3d::glamx::EulerRot::XYZ,
-                        f(-3.2, 3.2),
-                        f(-3.2, 3.2),
-                        f(-3.2, 3.2),
-                    );
                     let mut at = DVec3::new(f(-1.0, 1.0), f(-1.0, 1.0), f(-1.0, 1.0));
                     if round % 4 == 0 {
                         at = (at * 10.0).round() / 10.0;
                     }
-                    RenderItem {
-                        body: BodyId::Object(k),
-                        geometry: Arc::new(Geometry::new(vec![part])),
-                        pose: Pose::new(at, q),
-                        color: [0.5, 0.5, 0.5],
-                    }
+                    turned_item(spec, at, false, k, &mut f)
                 })
                 .collect();
             let prep = Prepared::new(&Scene { items });
@@ -1276,31 +1284,12 @@ mod tests {
                         1 => ShapeSpec::Sphere(f(0.02, 0.2)),
                         _ => ShapeSpec::Cylinder(f(0.02, 0.15), f(0.02, 0.4)),
                     };
-                    let part = primitive_part(&spec, &Pose::IDENTITY).expect("a primitive");
-                    let q = rapier3d::glamx::DQuat::from_euler(
-                        rapier3d::glamx::EulerRot::XYZ,
-                        f(-3.2, 3.2),
-                        f(-3.2, 3.2),
-                        f(-3.2, 3.2),
-                    );
                     // Round positions too: faces on the rows' centre lines.
                     let mut at = DVec3::new(f(0.3, 3.0), f(-0.6, 0.6), f(-0.5, 0.5));
                     if round % 4 == 0 {
                         at = (at * 10.0).round() / 10.0;
                     }
-                    RenderItem {
-                        body: BodyId::Object(k),
-                        geometry: Arc::new(Geometry::new(vec![part])),
-                        pose: Pose::new(
-                            at,
-                            if round % 5 == 0 {
-                                Default::default()
-                            } else {
-                                q
-                            },
-                        ),
-                        color: [0.5, 0.5, 0.5],
-                    }
+                    turned_item(spec, at, round % 5 == 0, k, &mut f)
                 })
                 .collect();
             let s = Scene { items };

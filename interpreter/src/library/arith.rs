@@ -278,12 +278,7 @@ impl ArithCtx {
     pub fn new() -> ArithCtx {
         ArithCtx {
             rng: Rng::from_entropy(),
-            prefer_rationals: false,
-            iso: false,
-            cputime: process_cputime,
-            realtime: unix_seconds,
-            tasks: Vec::new(),
-            vals: Vec::new(),
+            ..ArithCtx::placeholder()
         }
     }
 }
