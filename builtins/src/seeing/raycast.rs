@@ -101,18 +101,18 @@ impl Placed {
             self.rows[2].dot(v),
         )
     }
+}
 
-    /// The box the BVH and the culls test a ray against first: the part's
-    /// box widened by a few micrometres (1e-5 of its distance from the
-    /// world's origin, plus 1e-5 m), far above the rounding of the closed
-    /// forms, so a ray that meets the part always meets its box and every
-    /// path (BVH or not) finds the same hits.
-    fn padded_box(&self) -> Aabb {
-        let b = self.shape.compute_aabb(&self.pose);
-        let size = b.mins.abs().max(b.maxs.abs()).max_element();
-        let pad = Vec3::splat(1e-5 * (1.0 + size));
-        Aabb::new(b.mins - pad, b.maxs + pad)
-    }
+/// The box the BVH and the culls test a ray against first: the part's
+/// box widened by a few micrometres (1e-5 of its distance from the world's
+/// origin, plus 1e-5 m), far above the rounding of the closed forms, so a
+/// ray that meets the part always meets its box and every path (BVH or
+/// not) finds the same hits.
+fn padded_box(shape: &SharedShape, pose: &Pose3) -> Aabb {
+    let b = shape.compute_aabb(pose);
+    let size = b.mins.abs().max(b.maxs.abs()).max_element();
+    let pad = Vec3::splat(1e-5 * (1.0 + size));
+    Aabb::new(b.mins - pad, b.maxs + pad)
 }
 
 /// A scene made ready for ray casting.
@@ -121,6 +121,39 @@ pub struct Prepared {
     parts: Vec<Placed>,
     /// The parts' world boxes (the BVH's leaves).
     boxes: Vec<Aabb>,
+}
+
+/// The nearest hit found so far along one ray: `(distance, id, part)`,
+/// an exact tie going to the lower id.
+#[derive(Clone, Copy, Default)]
+struct Best(Option<(f32, u32, usize)>);
+
+impl Best {
+    /// Take the hit at `t` of part `part` (item `id`) if it is nearer, or
+    /// as near with a lower id.
+    fn offer(&mut self, t: f32, id: u32, part: usize) {
+        if self
+            .0
+            .is_none_or(|(bt, bid, _)| t < bt || (t == bt && id < bid))
+        {
+            self.0 = Some((t, id, part));
+        }
+    }
+
+    /// How far a later part's hit may lie to count (ties included).
+    fn limit(&self, max: f32) -> f32 {
+        self.0.map_or(max, |b| b.0)
+    }
+
+    /// The hit, its depth from the distance (`near` and `per_m`).
+    fn hit(self, near: f64, per_m: f64) -> Option<Hit> {
+        self.0.map(|(toi, id, part)| Hit {
+            id,
+            depth: (near + toi as f64 * per_m) as f32,
+            part,
+            toi,
+        })
+    }
 }
 
 /// What a ray hits.
@@ -146,7 +179,10 @@ impl Prepared {
                 parts.push(Placed::new(k as u32 + 1, pose, p.shape.clone()));
             }
         }
-        let boxes: Vec<_> = parts.iter().map(Placed::padded_box).collect();
+        let boxes: Vec<_> = parts
+            .iter()
+            .map(|p| padded_box(&p.shape, &p.pose))
+            .collect();
         let bvh = Bvh::from_leaves(BvhBuildStrategy::Binned, &boxes);
         Prepared { bvh, parts, boxes }
     }
@@ -184,14 +220,13 @@ impl Prepared {
             }
             for p in &it.geometry.parts {
                 let pose = it.pose.compose(&p.local).to_f32();
-                let part = Placed::new(k as u32 + 1, pose, p.shape.clone());
-                let b = part.padded_box();
+                let b = padded_box(&p.shape, &pose);
                 if !box_meets(&planes, eye, b.mins, b.maxs) || nearest(eye, b.mins, b.maxs) > reach
                 {
                     continue;
                 }
                 boxes.push(b);
-                parts.push(part);
+                parts.push(Placed::new(k as u32 + 1, pose, p.shape.clone()));
             }
         }
         let bvh = Bvh::from_leaves(BvhBuildStrategy::Binned, &boxes);
@@ -226,9 +261,6 @@ impl Prepared {
     /// The nearest hit along `ray` within `max` (metres along it); `near`
     /// and `per_m` turn its distance into depth.
     fn nearest(&self, ray: &Ray, max: f32, near: f64, per_m: f64) -> Option<Hit> {
-        if self.parts.is_empty() {
-            return None;
-        }
         if self.parts.len() <= DIRECT_PARTS {
             self.nearest_each(ray, max, near, per_m)
         } else {
@@ -240,23 +272,13 @@ impl Prepared {
     /// cost what a box test does, and every hit lies inside its padded
     /// box, so this finds what the BVH walk finds.
     fn nearest_each(&self, ray: &Ray, max: f32, near: f64, per_m: f64) -> Option<Hit> {
-        {
-            let mut best: Option<(f32, u32, usize)> = None;
-            for (k, p) in self.parts.iter().enumerate() {
-                let limit = best.map_or(max, |b| b.0);
-                if let Some(t) = p.cast(ray, limit) {
-                    if best.is_none_or(|(bt, bid, _)| t < bt || (t == bt && p.id < bid)) {
-                        best = Some((t, p.id, k));
-                    }
-                }
+        let mut best = Best::default();
+        for (k, p) in self.parts.iter().enumerate() {
+            if let Some(t) = p.cast(ray, best.limit(max)) {
+                best.offer(t, p.id, k);
             }
-            best.map(|(toi, id, part)| Hit {
-                id,
-                depth: (near + toi as f64 * per_m) as f32,
-                part,
-                toi,
-            })
         }
+        best.hit(near, per_m)
     }
 
     /// [`Prepared::nearest`] over the BVH, nearest boxes first.
@@ -264,25 +286,16 @@ impl Prepared {
         if self.parts.is_empty() {
             return None;
         }
-        let best: StdCell<Option<(f32, u32, usize)>> = StdCell::new(None);
+        let best = StdCell::new(Best::default());
         self.bvh.cast_ray(ray, max, |leaf, so_far| {
             let p = self.parts.get(leaf as usize)?;
             let t = p.cast(ray, so_far)?;
-            let better = match best.get() {
-                None => true,
-                Some((bt, bid, _)) => t < bt || (t == bt && p.id < bid),
-            };
-            if better {
-                best.set(Some((t, p.id, leaf as usize)));
-            }
+            let mut b = best.get();
+            b.offer(t, p.id, leaf as usize);
+            best.set(b);
             Some(t)
         });
-        best.get().map(|(toi, id, part)| Hit {
-            id,
-            depth: (near + toi as f64 * per_m) as f32,
-            part,
-            toi,
-        })
+        best.get().hit(near, per_m)
     }
 
     /// The world normal at a hit, turned to face the camera.

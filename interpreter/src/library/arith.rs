@@ -249,19 +249,10 @@ pub struct ArithCtx {
 impl Default for ArithCtx {
     /// An engine's context: the generator starts from a fixed seed so that
     /// a run is reproducible (`set_random(seed(N))` reseeds it).
+    /// Cheap (no clock, no hash randomness): it is also what an
+    /// evaluation leaves in the engine's place while it holds the engine's
+    /// own context.
     fn default() -> ArithCtx {
-        ArithCtx::placeholder()
-    }
-}
-
-/// The seed every engine's generator starts from.
-pub const DEFAULT_SEED: u64 = 0x5EED_E7A1_0000_0001;
-
-impl ArithCtx {
-    /// A context to leave in an engine's place while its own is moved out
-    /// for an evaluation: SWI's default flags and a fixed seed, without
-    /// [`ArithCtx::new`]'s read of the clock and the hash randomness.
-    pub fn placeholder() -> ArithCtx {
         ArithCtx {
             rng: Rng::seeded(DEFAULT_SEED),
             prefer_rationals: false,
@@ -272,13 +263,18 @@ impl ArithCtx {
             vals: Vec::new(),
         }
     }
+}
 
+/// The seed every engine's generator starts from.
+pub const DEFAULT_SEED: u64 = 0x5EED_E7A1_0000_0001;
+
+impl ArithCtx {
     /// A context with SWI's default flags, the process clocks and a randomly
     /// seeded generator.
     pub fn new() -> ArithCtx {
         ArithCtx {
             rng: Rng::from_entropy(),
-            ..ArithCtx::placeholder()
+            ..ArithCtx::default()
         }
     }
 }
