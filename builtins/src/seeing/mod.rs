@@ -101,6 +101,37 @@ pub trait IdRenderer: Send {
         None
     }
 
+    /// Do at least `need` pixels inside `window` show the target (the
+    /// items `mask` marks) in the full render, that is, is the `seen` of
+    /// [`IdRenderer::target_pixels`] at least `need`? A back end may settle
+    /// it without counting every pixel (`visible/2,3` asks only this);
+    /// `None` where it has no quicker way than the whole count.
+    fn target_reaches(
+        &mut self,
+        _scene: &Scene,
+        _mask: &[bool],
+        _cam: &Camera,
+        _window: PixelRect,
+        _need: usize,
+    ) -> Option<bool> {
+        None
+    }
+
+    /// Is the item `cover` among the items that cover the target (the
+    /// `covering` of [`IdRenderer::target_pixels`])? `occluding/3,4` with
+    /// both objects given asks only this; `None` where the back end has no
+    /// quicker way than the whole answer.
+    fn target_covered_by(
+        &mut self,
+        _scene: &Scene,
+        _mask: &[bool],
+        _cover: u32,
+        _cam: &Camera,
+        _window: PixelRect,
+    ) -> Option<bool> {
+        None
+    }
+
     /// A short name for messages and benchmarks (`cpu`, `gpu`).
     fn name(&self) -> &'static str;
 }

@@ -182,10 +182,16 @@ fn relation(m: &mut Machine, args: &[Cell], ask: Ask, name: &str, a: Cell) -> PR
             Cell::Ref(_) => None,
             _ => Some(terms::target(m, w, o)?),
         };
+        // `occluding` of one target and one occluder that is a single
+        // body needs only whether that body covers the target.
+        let mut cover = None;
         if let Ask::Occluders = ask {
             let occ = m.deref(args[3]);
             if !matches!(occ, Cell::Ref(_)) {
-                terms::target(m, w, occ)?;
+                let x = terms::target(m, w, occ)?;
+                if let [b] = w.target_bodies(x)[..] {
+                    cover = Some(b);
+                }
             }
         }
         let cam = flag_camera(m, pose);
@@ -205,10 +211,22 @@ fn relation(m: &mut Machine, args: &[Cell], ask: Ask, name: &str, a: Cell) -> PR
                 .into_iter()
                 .take_while(|_| !stop.load(Ordering::Relaxed))
                 .map(|t| match ask {
-                    Ask::Occluders => {
-                        let mut occ = visibility::occluders(w, &cam, t, r, cache);
-                        sort_as_terms(w, &mut occ);
-                        (t, 0.0, occ)
+                    Ask::Occluders => match cover.filter(|_| only.is_some()) {
+                        Some(x) => {
+                            let yes = visibility::occludes(w, &cam, t, x, r, cache);
+                            (t, 0.0, if yes { vec![x] } else { Vec::new() })
+                        }
+                        None => {
+                            let mut occ = visibility::occluders(w, &cam, t, r, cache);
+                            sort_as_terms(w, &mut occ);
+                            (t, 0.0, occ)
+                        }
+                    },
+                    // `visible` of one target needs only whether the
+                    // fraction reaches the threshold (1 or 0 stands for it).
+                    Ask::Visible if only.is_some() => {
+                        let yes = visibility::visible(w, &cam, t, r, cache, threshold);
+                        (t, if yes { 1.0 } else { 0.0 }, Vec::new())
                     }
                     _ => (t, visibility::visibility(w, &cam, t, r, cache), Vec::new()),
                 })
@@ -226,7 +244,12 @@ fn relation(m: &mut Machine, args: &[Cell], ask: Ask, name: &str, a: Cell) -> PR
             };
             match ask {
                 Ask::Visible => {
-                    if f >= threshold {
+                    let yes = if only.is_some() {
+                        f == 1.0
+                    } else {
+                        f >= threshold
+                    };
+                    if yes {
                         cells.push(ot);
                     }
                 }

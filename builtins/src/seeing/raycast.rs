@@ -804,6 +804,135 @@ impl CpuRenderer {
         out
     }
 
+    /// Does the target (the ids `mask` marks) show in at least `need`
+    /// pixels of `window` in the full render? The count of
+    /// [`CpuRenderer::target_pixels`], stopped as soon as it is settled:
+    /// the target's own pixels are cast first, so too few of them settle
+    /// it without casting the rest of the scene at all, and then each of
+    /// them either shows (settled once `need` do) or is covered (settled
+    /// once too few are left to reach `need`). `None` when the window is
+    /// big enough to share out between threads: there the whole count,
+    /// cast in parallel, is the quicker way.
+    pub fn target_reaches(
+        &self,
+        scene: &Scene,
+        mask: &[bool],
+        cam: &Camera,
+        window: PixelRect,
+        need: usize,
+    ) -> Option<bool> {
+        let r = rect(cam, Some(window));
+        if parallel(r) {
+            return None;
+        }
+        if need == 0 {
+            return Some(true);
+        }
+        if r.is_empty() {
+            return Some(false);
+        }
+        let marked = |id: u32| mask.get(id as usize).copied().unwrap_or(false);
+        let target = Prepared::within_where(scene, cam, r, marked, f64::INFINITY);
+        let reach = target.farthest_from(cam.pose.t) * (1.0 + 1e-4) + 1e-6;
+        let rays = Rays::of(cam);
+        let spans = RowSpans::of(&target, cam);
+        let mut hits: Vec<(Ray, f64, Hit)> = Vec::new();
+        for v in r.y0..r.y1 {
+            let (u0, u1) = spans
+                .as_ref()
+                .map_or((r.x0, r.x1), |s| s.span(v, r.x0, r.x1));
+            for u in u0..u1 {
+                let (ray, max, per_m) = rays.pixel(u, v);
+                if let Some(t) = target.nearest(&ray, max, rays.near, per_m) {
+                    hits.push((ray, per_m, t));
+                }
+            }
+        }
+        if hits.len() < need {
+            return Some(false);
+        }
+        let others = Prepared::within_where(scene, cam, r, |id| !marked(id), reach);
+        let (mut seen, mut left) = (0, hits.len());
+        for (ray, per_m, t) in &hits {
+            left -= 1;
+            let covered = matches!(
+                others.nearest(ray, t.toi, rays.near, *per_m),
+                Some(h) if h.toi < t.toi || (h.toi == t.toi && h.id < t.id)
+            );
+            if !covered {
+                seen += 1;
+                if seen >= need {
+                    return Some(true);
+                }
+            } else if seen + left < need {
+                return Some(false);
+            }
+        }
+        Some(seen >= need)
+    }
+
+    /// Is the item `cover` among the ids that cover the target (the ids
+    /// `mask` marks) in [`CpuRenderer::target_pixels`]? Settled at the
+    /// first pixel that says so: at each of the target's pixels the cover's
+    /// own parts are cast first, and the rest of the scene only where they
+    /// lie in front of the target by more than the depth tolerance (the
+    /// pixel's nearest hit then decides, as there). `None` when the window
+    /// is big enough to share out between threads.
+    pub fn target_covered_by(
+        &self,
+        scene: &Scene,
+        mask: &[bool],
+        cover: u32,
+        cam: &Camera,
+        window: PixelRect,
+    ) -> Option<bool> {
+        let r = rect(cam, Some(window));
+        if parallel(r) {
+            return None;
+        }
+        let marked = |id: u32| mask.get(id as usize).copied().unwrap_or(false);
+        if r.is_empty() || marked(cover) {
+            return Some(false);
+        }
+        let target = Prepared::within_where(scene, cam, r, marked, f64::INFINITY);
+        let reach = target.farthest_from(cam.pose.t) * (1.0 + 1e-4) + 1e-6;
+        let mine = Prepared::within_where(scene, cam, r, |id| id == cover, reach);
+        if mine.parts.is_empty() {
+            return Some(false);
+        }
+        let others = Prepared::within_where(scene, cam, r, |id| !marked(id), reach);
+        let rays = Rays::of(cam);
+        let spans = RowSpans::of(&target, cam);
+        for v in r.y0..r.y1 {
+            let (u0, u1) = spans
+                .as_ref()
+                .map_or((r.x0, r.x1), |s| s.span(v, r.x0, r.x1));
+            for u in u0..u1 {
+                let (ray, max, per_m) = rays.pixel(u, v);
+                let Some(t) = target.nearest(&ray, max, rays.near, per_m) else {
+                    continue;
+                };
+                // The cover's nearest hit; the pixel's nearest other hit
+                // is the cover's exactly when nothing else is nearer.
+                let Some(x) = mine.nearest(&ray, t.toi, rays.near, per_m) else {
+                    continue;
+                };
+                if !(x.toi < t.toi || (x.toi == t.toi && x.id < t.id))
+                    || x.depth >= t.depth - depth_tolerance(t.depth)
+                {
+                    continue;
+                }
+                if others
+                    .nearest(&ray, x.toi, rays.near, per_m)
+                    .is_some_and(|h| h.id == cover)
+                {
+                    return Some(true);
+                }
+            }
+        }
+        Some(false)
+    }
+
     /// A picture for people: each item's colour, shaded by how squarely
     /// its surface faces the camera (a head light) plus a light from
     /// above; RGB bytes, row-major from the top-left; background light grey.
@@ -898,6 +1027,28 @@ impl IdRenderer for CpuRenderer {
         window: PixelRect,
     ) -> Option<TargetPixels> {
         Some(CpuRenderer::target_pixels(self, scene, mask, cam, window))
+    }
+
+    fn target_reaches(
+        &mut self,
+        scene: &Scene,
+        mask: &[bool],
+        cam: &Camera,
+        window: PixelRect,
+        need: usize,
+    ) -> Option<bool> {
+        CpuRenderer::target_reaches(self, scene, mask, cam, window, need)
+    }
+
+    fn target_covered_by(
+        &mut self,
+        scene: &Scene,
+        mask: &[bool],
+        cover: u32,
+        cam: &Camera,
+        window: PixelRect,
+    ) -> Option<bool> {
+        CpuRenderer::target_covered_by(self, scene, mask, cover, cam, window)
     }
 
     fn name(&self) -> &'static str {

@@ -112,6 +112,17 @@ pub struct SeeingCache {
     /// The last target-first answers, most recently used last: asking
     /// about one object of one world state again costs no rays.
     asked: Vec<Asked>,
+    /// The last settled questions of [`occludes`], most recent last.
+    decided: Vec<Decided>,
+}
+
+/// One settled question "does item `cover` cover the target?".
+struct Decided {
+    key: Key,
+    mask: Vec<bool>,
+    win: PixelRect,
+    cover: u32,
+    answer: bool,
 }
 
 /// How many target-first answers an engine remembers.
@@ -140,6 +151,29 @@ impl SeeingCache {
     pub fn clear(&mut self) {
         self.entries.clear();
         self.asked.clear();
+        self.decided.clear();
+    }
+
+    /// The `seen` count of a full render in the cache that holds `win`, or
+    /// of a remembered answer about the same target, without rendering.
+    fn remembered(
+        &mut self,
+        scene: &Scene,
+        mask: &[bool],
+        cam: &Camera,
+        win: PixelRect,
+        renderer: &'static str,
+    ) -> Option<usize> {
+        let key = Key::of(scene, cam, renderer);
+        if self.complete(&key, cam, win) {
+            let e = self.entries.iter().find(|e| e.key == key)?;
+            return Some(count_in(&e.image, win, |i| mask[i as usize]));
+        }
+        let t = self
+            .asked
+            .iter()
+            .find(|t| t.key == key && t.mask == mask && t.win == win)?;
+        Some(t.answer.seen)
     }
 
     /// Is the cached full render of `scene` from `cam` (key `key`)
@@ -443,6 +477,77 @@ pub fn visibility(
     (seen as f64 / full as f64).min(1.0)
 }
 
+/// Is `visibility(w, cam, t) >= threshold`? The same answer, settled with
+/// less work where the renderer can ([`IdRenderer::target_reaches`]): the
+/// solo render first, which says how many of O's pixels the full render
+/// must show, and then the full render's count only until it is settled.
+/// A remembered full answer about the same target is used as it is; a
+/// settled question is not remembered (it says less than a count).
+pub fn visible(
+    w: &World,
+    cam: &Camera,
+    t: Target,
+    r: &mut dyn IdRenderer,
+    cache: &mut SeeingCache,
+    threshold: f64,
+) -> bool {
+    // What `visibility` gives when nothing shows: 0.
+    let none = 0.0 >= threshold;
+    let bodies = w.target_bodies(t);
+    let Some(win) = window_of(cam, w, &bodies) else {
+        return none;
+    };
+    let (scene, mask) = scene_and_mask(w, &bodies);
+    let fraction = |seen: usize, full: usize| (seen as f64 / full as f64).min(1.0);
+    if let Some(seen) = cache.remembered(&scene, &mask, cam, win, r.name()) {
+        if seen == 0 {
+            return none;
+        }
+        let full = solo_count(w, cam, t, r);
+        return if full == 0 {
+            none
+        } else {
+            fraction(seen, full) >= threshold
+        };
+    }
+    let full = solo_count(w, cam, t, r);
+    if full == 0 {
+        // `visibility` is 0 whatever the full render shows.
+        return none;
+    }
+    // The fewest pixels that make the fraction reach the threshold (the
+    // fraction grows with the count); none reaches a threshold above 1.
+    let reaches = |seen: usize| seen > 0 && fraction(seen, full) >= threshold;
+    let need = if none {
+        Some(0)
+    } else if !reaches(full) {
+        None
+    } else {
+        let mut k = ((threshold * full as f64).ceil() as usize).clamp(1, full);
+        while k > 1 && reaches(k - 1) {
+            k -= 1;
+        }
+        while !reaches(k) {
+            k += 1;
+        }
+        Some(k)
+    };
+    let Some(need) = need else {
+        return false;
+    };
+    match r.target_reaches(&scene, &mask, cam, win, need) {
+        Some(b) => b,
+        None => {
+            let seen = cache.target(r, &scene, &mask, cam, win, None).seen;
+            if seen == 0 {
+                none
+            } else {
+                fraction(seen, full) >= threshold
+            }
+        }
+    }
+}
+
 /// How much nearer than O's surface another body must be at a pixel to
 /// cover it: 1 mm plus 0.1 % of the depth, so that a body O rests on (the
 /// counter under a cup, whose faces meet O's at its rim) is not taken for
@@ -468,6 +573,57 @@ pub fn occluders(
     let solo = Scene::of_bodies(w, &bodies);
     let t = cache.target(r, &scene, &mask, cam, win, Some(&solo));
     bodies_hit(&scene, &t.covering)
+}
+
+/// Is `x` among [`occluders`]`(w, cam, t)`? The same answer, settled with
+/// less work where the renderer can ([`IdRenderer::target_covered_by`]);
+/// remembered answers (the whole list, or this question) are used first.
+pub fn occludes(
+    w: &World,
+    cam: &Camera,
+    t: Target,
+    x: BodyId,
+    r: &mut dyn IdRenderer,
+    cache: &mut SeeingCache,
+) -> bool {
+    let bodies = w.target_bodies(t);
+    let Some(win) = window_of(cam, w, &bodies) else {
+        return false;
+    };
+    let (scene, mask) = scene_and_mask(w, &bodies);
+    let Some(k) = scene.items.iter().position(|it| it.body == x) else {
+        // No geometry: nothing it could cover.
+        return false;
+    };
+    let cover = k as u32 + 1;
+    let key = Key::of(&scene, cam, r.name());
+    let same = |t: &Asked| t.key == key && t.mask == mask && t.win == win;
+    if let Some(t) = cache.asked.iter().find(|t| same(t)) {
+        return t
+            .answer
+            .covering
+            .get(cover as usize)
+            .copied()
+            .unwrap_or(false);
+    }
+    let same = |d: &Decided| d.key == key && d.mask == mask && d.win == win && d.cover == cover;
+    if let Some(d) = cache.decided.iter().find(|d| same(d)) {
+        return d.answer;
+    }
+    let Some(answer) = r.target_covered_by(&scene, &mask, cover, cam, win) else {
+        return occluders(w, cam, t, r, cache).contains(&x);
+    };
+    if cache.decided.len() >= ASKED_ENTRIES {
+        cache.decided.remove(0);
+    }
+    cache.decided.push(Decided {
+        key,
+        mask,
+        win,
+        cover,
+        answer,
+    });
+    answer
 }
 
 /// Every body with at least one pixel in the full render from `cam`, in
@@ -670,6 +826,141 @@ mod tests {
         }
         // The scenes do hide things: the occluder lists are not all empty.
         assert!(compared.1 > 10, "{compared:?}");
+    }
+
+    #[test]
+    fn visible_settles_what_visibility_says() {
+        // Random scenes in which things hide each other in part, seen from
+        // several places; every threshold, the fraction itself and its
+        // neighbours included, gets the answer of `visibility >= threshold`
+        // on the settling path, the counting path and from the cache.
+        let mut st = envision_interpreter::library::system::Rng::seeded(11);
+        let (mut asked, mut yes, mut partial, mut settled) = (0, 0, 0, 0);
+        for case in 0..30 {
+            let n = 3 + case % 5;
+            let objs: Vec<Object> = (0..n)
+                .map(|k| {
+                    let mut r = || st.float();
+                    let at = [1.5 + 2.0 * r(), -0.5 + 1.0 * r(), -0.3 + 0.6 * r()];
+                    let spec = match k % 3 {
+                        0 => ShapeSpec::Box(0.05 + 0.2 * r(), 0.05 + 0.2 * r(), 0.05 + 0.2 * r()),
+                        1 => ShapeSpec::Sphere(0.05 + 0.15 * r()),
+                        _ => ShapeSpec::Cylinder(0.03 + 0.1 * r(), 0.05 + 0.3 * r()),
+                    };
+                    obj(&format!("o{k}"), spec, at)
+                })
+                .collect();
+            let w = world(objs);
+            let eye = [0.0, -0.4 + 0.8 * st.float(), -0.2 + 0.4 * st.float()];
+            let c = cam_at(eye, [2.5, 0.0, 0.0]);
+            for k in 0..n {
+                let t = Target::Object(k);
+                let f = visibility(&w, &c, t, &mut CpuRenderer, &mut SeeingCache::default());
+                if f > 0.0 && f < 1.0 {
+                    partial += 1;
+                }
+                let mut ths = vec![-0.5, 0.0, 0.3, 0.5, 0.9, 0.95, 1.0, 1.5, f64::NAN];
+                ths.extend([f, f.next_up(), f.next_down()]);
+                for th in ths {
+                    let want = f >= th;
+                    let mut fresh = SeeingCache::default();
+                    let got = visible(&w, &c, t, &mut CpuRenderer, &mut fresh, th);
+                    assert_eq!(got, want, "case {case} object {k} threshold {th} ({f})");
+                    // (A window big enough to share out between threads is
+                    // counted whole instead.)
+                    settled += usize::from(fresh.target_casts + fresh.full_renders == 0);
+                    let mut counting = SeeingCache::default();
+                    let got = visible(&w, &c, t, &mut RenderIdsOnly, &mut counting, th);
+                    assert_eq!(got, want, "counting: case {case} object {k} threshold {th}");
+                    let mut warm = SeeingCache::default();
+                    visibility(&w, &c, t, &mut CpuRenderer, &mut warm);
+                    let casts = warm.target_casts;
+                    let got = visible(&w, &c, t, &mut CpuRenderer, &mut warm, th);
+                    assert_eq!(got, want, "cached: case {case} object {k} threshold {th}");
+                    assert_eq!(warm.target_casts, casts, "the remembered count is used");
+                    asked += 1;
+                    yes += usize::from(want);
+                }
+            }
+        }
+        // Both answers, and fractions strictly between 0 and 1, occur.
+        assert!(
+            partial > 10 && yes > asked / 4 && yes < 3 * asked / 4,
+            "{partial} {yes} {asked}"
+        );
+        assert!(
+            settled > asked / 2,
+            "{settled} of {asked} settled without the count"
+        );
+    }
+
+    #[test]
+    fn occludes_settles_what_occluders_says() {
+        // Every pair of objects of random scenes that hide each other in
+        // part: the settling path, the counting path (a renderer without
+        // one) and the answers remembered (the whole list, or the pair)
+        // all agree with the occluder list.
+        let mut st = envision_interpreter::library::system::Rng::seeded(23);
+        let (mut pairs, mut covers, mut settled) = (0, 0, 0);
+        for case in 0..30 {
+            let n = 3 + case % 5;
+            let objs: Vec<Object> = (0..n)
+                .map(|k| {
+                    let mut r = || st.float();
+                    let at = [1.5 + 2.0 * r(), -0.4 + 0.8 * r(), -0.3 + 0.6 * r()];
+                    let at = if case % 3 == 0 {
+                        at.map(|x| (x * 10.0).round() / 10.0)
+                    } else {
+                        at
+                    };
+                    let spec = match k % 3 {
+                        0 => ShapeSpec::Box(0.05 + 0.2 * r(), 0.05 + 0.2 * r(), 0.05 + 0.2 * r()),
+                        1 => ShapeSpec::Sphere(0.05 + 0.15 * r()),
+                        _ => ShapeSpec::Cylinder(0.03 + 0.1 * r(), 0.05 + 0.3 * r()),
+                    };
+                    obj(&format!("o{k}"), spec, at)
+                })
+                .collect();
+            let w = world(objs);
+            let c = cam_at([0.0, 0.0, 0.1], [2.5, 0.0, 0.0]);
+            for k in 0..n {
+                let t = Target::Object(k);
+                let list = occluders(&w, &c, t, &mut CpuRenderer, &mut SeeingCache::default());
+                let mut warm = SeeingCache::default();
+                occluders(&w, &c, t, &mut CpuRenderer, &mut warm);
+                let mut pair = SeeingCache::default();
+                for j in 0..n {
+                    let x = BodyId::Object(j);
+                    let want = list.contains(&x);
+                    let mut fresh = SeeingCache::default();
+                    let got = occludes(&w, &c, t, x, &mut CpuRenderer, &mut fresh);
+                    assert_eq!(got, want, "case {case}: does {j} cover {k}?");
+                    settled += usize::from(fresh.target_casts + fresh.full_renders == 0);
+                    let got = occludes(
+                        &w,
+                        &c,
+                        t,
+                        x,
+                        &mut RenderIdsOnly,
+                        &mut SeeingCache::default(),
+                    );
+                    assert_eq!(got, want, "counting: case {case}: does {j} cover {k}?");
+                    let casts = warm.target_casts;
+                    assert_eq!(occludes(&w, &c, t, x, &mut CpuRenderer, &mut warm), want);
+                    assert_eq!(warm.target_casts, casts, "the remembered list is used");
+                    // Asked twice: the second time from the settled answer.
+                    occludes(&w, &c, t, x, &mut CpuRenderer, &mut pair);
+                    assert_eq!(occludes(&w, &c, t, x, &mut CpuRenderer, &mut pair), want);
+                    pairs += 1;
+                    covers += usize::from(want);
+                }
+            }
+        }
+        assert!(covers > 10 && covers < pairs / 2, "{covers} of {pairs}");
+        assert!(
+            settled > pairs / 2,
+            "{settled} of {pairs} settled without the count"
+        );
     }
 
     #[test]
