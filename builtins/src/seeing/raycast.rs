@@ -169,6 +169,76 @@ pub struct Hit {
     toi: f32,
 }
 
+impl Hit {
+    /// Does this hit lie in front of `t` along the same ray (nearer, or as
+    /// near with the lower id: the full render's tie rule)?
+    fn before(&self, t: &Hit) -> bool {
+        self.toi < t.toi || (self.toi == t.toi && self.id < t.id)
+    }
+}
+
+/// The target-first casts of one question about a target in a window:
+/// the target's parts alone, and how far the rest of the scene matters.
+struct TargetCast {
+    r: PixelRect,
+    target: Prepared,
+    /// Nothing beyond the target's farthest corner can cover it.
+    reach: f64,
+    rays: Rays,
+    spans: Option<RowSpans>,
+}
+
+impl TargetCast {
+    fn of(scene: &Scene, mask: &[bool], cam: &Camera, r: PixelRect) -> TargetCast {
+        let target = Prepared::within_where(scene, cam, r, |id| marked(mask, id), f64::INFINITY);
+        let reach = target.farthest_from(cam.pose.t) * (1.0 + 1e-4) + 1e-6;
+        let spans = RowSpans::of(&target, cam);
+        TargetCast {
+            r,
+            target,
+            reach,
+            rays: Rays::of(cam),
+            spans,
+        }
+    }
+
+    /// The items `keep` accepts, prepared for the rays that stop at the
+    /// target.
+    fn within(&self, scene: &Scene, cam: &Camera, keep: impl Fn(u32) -> bool) -> Prepared {
+        Prepared::within_where(scene, cam, self.r, keep, self.reach)
+    }
+
+    /// The columns of row `v` whose rays can meet the target.
+    fn span(&self, v: u32) -> (u32, u32) {
+        let r = self.r;
+        self.spans
+            .as_ref()
+            .map_or((r.x0, r.x1), |s| s.span(v, r.x0, r.x1))
+    }
+
+    /// `f(ray, per_m, hit)` for each pixel where the target shows, row by
+    /// row, until `f` says stop (`Some`).
+    fn each_hit<T>(&self, mut f: impl FnMut(&Ray, f64, &Hit) -> Option<T>) -> Option<T> {
+        for v in self.r.y0..self.r.y1 {
+            let (u0, u1) = self.span(v);
+            for u in u0..u1 {
+                let (ray, max, per_m) = self.rays.pixel(u, v);
+                if let Some(t) = self.target.nearest(&ray, max, self.rays.near, per_m) {
+                    if let Some(out) = f(&ray, per_m, &t) {
+                        return Some(out);
+                    }
+                }
+            }
+        }
+        None
+    }
+}
+
+/// Is id `id` marked in `mask` (indexed by id)?
+fn marked(mask: &[bool], id: u32) -> bool {
+    mask.get(id as usize).copied().unwrap_or(false)
+}
+
 impl Prepared {
     /// Place every part of `scene` and build the BVH over their boxes.
     pub fn new(scene: &Scene) -> Prepared {
@@ -763,28 +833,22 @@ impl CpuRenderer {
         if r.is_empty() {
             return out;
         }
-        let marked = |id: u32| mask.get(id as usize).copied().unwrap_or(false);
-        let target = Prepared::within_where(scene, cam, r, marked, f64::INFINITY);
-        // Nothing beyond the target's farthest corner can cover it.
-        let reach = target.farthest_from(cam.pose.t) * (1.0 + 1e-4) + 1e-6;
-        let others = Prepared::within_where(scene, cam, r, |id| !marked(id), reach);
-        let rays = Rays::of(cam);
-        let spans = RowSpans::of(&target, cam);
+        let cast = TargetCast::of(scene, mask, cam, r);
+        let others = cast.within(scene, cam, |id| !marked(mask, id));
+        let (target, rays) = (&cast.target, &cast.rays);
         // One row: how many pixels show the target, and the ids nearer
         // than it by more than the depth tolerance.
         let row = |v: u32| {
             let mut seen = 0;
             let mut covering: Vec<u32> = Vec::new();
-            let (u0, u1) = spans
-                .as_ref()
-                .map_or((r.x0, r.x1), |s| s.span(v, r.x0, r.x1));
+            let (u0, u1) = cast.span(v);
             for u in u0..u1 {
                 let (ray, max, per_m) = rays.pixel(u, v);
                 let Some(t) = target.nearest(&ray, max, rays.near, per_m) else {
                     continue;
                 };
                 match others.nearest(&ray, t.toi, rays.near, per_m) {
-                    Some(h) if h.toi < t.toi || (h.toi == t.toi && h.id < t.id) => {
+                    Some(h) if h.before(&t) => {
                         if h.depth < t.depth - depth_tolerance(t.depth) && !covering.contains(&h.id)
                         {
                             covering.push(h.id);
@@ -802,135 +866,6 @@ impl CpuRenderer {
             }
         }
         out
-    }
-
-    /// Does the target (the ids `mask` marks) show in at least `need`
-    /// pixels of `window` in the full render? The count of
-    /// [`CpuRenderer::target_pixels`], stopped as soon as it is settled:
-    /// the target's own pixels are cast first, so too few of them settle
-    /// it without casting the rest of the scene at all, and then each of
-    /// them either shows (settled once `need` do) or is covered (settled
-    /// once too few are left to reach `need`). `None` when the window is
-    /// big enough to share out between threads: there the whole count,
-    /// cast in parallel, is the quicker way.
-    pub fn target_reaches(
-        &self,
-        scene: &Scene,
-        mask: &[bool],
-        cam: &Camera,
-        window: PixelRect,
-        need: usize,
-    ) -> Option<bool> {
-        let r = rect(cam, Some(window));
-        if parallel(r) {
-            return None;
-        }
-        if need == 0 {
-            return Some(true);
-        }
-        if r.is_empty() {
-            return Some(false);
-        }
-        let marked = |id: u32| mask.get(id as usize).copied().unwrap_or(false);
-        let target = Prepared::within_where(scene, cam, r, marked, f64::INFINITY);
-        let reach = target.farthest_from(cam.pose.t) * (1.0 + 1e-4) + 1e-6;
-        let rays = Rays::of(cam);
-        let spans = RowSpans::of(&target, cam);
-        let mut hits: Vec<(Ray, f64, Hit)> = Vec::new();
-        for v in r.y0..r.y1 {
-            let (u0, u1) = spans
-                .as_ref()
-                .map_or((r.x0, r.x1), |s| s.span(v, r.x0, r.x1));
-            for u in u0..u1 {
-                let (ray, max, per_m) = rays.pixel(u, v);
-                if let Some(t) = target.nearest(&ray, max, rays.near, per_m) {
-                    hits.push((ray, per_m, t));
-                }
-            }
-        }
-        if hits.len() < need {
-            return Some(false);
-        }
-        let others = Prepared::within_where(scene, cam, r, |id| !marked(id), reach);
-        let (mut seen, mut left) = (0, hits.len());
-        for (ray, per_m, t) in &hits {
-            left -= 1;
-            let covered = matches!(
-                others.nearest(ray, t.toi, rays.near, *per_m),
-                Some(h) if h.toi < t.toi || (h.toi == t.toi && h.id < t.id)
-            );
-            if !covered {
-                seen += 1;
-                if seen >= need {
-                    return Some(true);
-                }
-            } else if seen + left < need {
-                return Some(false);
-            }
-        }
-        Some(seen >= need)
-    }
-
-    /// Is the item `cover` among the ids that cover the target (the ids
-    /// `mask` marks) in [`CpuRenderer::target_pixels`]? Settled at the
-    /// first pixel that says so: at each of the target's pixels the cover's
-    /// own parts are cast first, and the rest of the scene only where they
-    /// lie in front of the target by more than the depth tolerance (the
-    /// pixel's nearest hit then decides, as there). `None` when the window
-    /// is big enough to share out between threads.
-    pub fn target_covered_by(
-        &self,
-        scene: &Scene,
-        mask: &[bool],
-        cover: u32,
-        cam: &Camera,
-        window: PixelRect,
-    ) -> Option<bool> {
-        let r = rect(cam, Some(window));
-        if parallel(r) {
-            return None;
-        }
-        let marked = |id: u32| mask.get(id as usize).copied().unwrap_or(false);
-        if r.is_empty() || marked(cover) {
-            return Some(false);
-        }
-        let target = Prepared::within_where(scene, cam, r, marked, f64::INFINITY);
-        let reach = target.farthest_from(cam.pose.t) * (1.0 + 1e-4) + 1e-6;
-        let mine = Prepared::within_where(scene, cam, r, |id| id == cover, reach);
-        if mine.parts.is_empty() {
-            return Some(false);
-        }
-        let others = Prepared::within_where(scene, cam, r, |id| !marked(id), reach);
-        let rays = Rays::of(cam);
-        let spans = RowSpans::of(&target, cam);
-        for v in r.y0..r.y1 {
-            let (u0, u1) = spans
-                .as_ref()
-                .map_or((r.x0, r.x1), |s| s.span(v, r.x0, r.x1));
-            for u in u0..u1 {
-                let (ray, max, per_m) = rays.pixel(u, v);
-                let Some(t) = target.nearest(&ray, max, rays.near, per_m) else {
-                    continue;
-                };
-                // The cover's nearest hit; the pixel's nearest other hit
-                // is the cover's exactly when nothing else is nearer.
-                let Some(x) = mine.nearest(&ray, t.toi, rays.near, per_m) else {
-                    continue;
-                };
-                if !(x.toi < t.toi || (x.toi == t.toi && x.id < t.id))
-                    || x.depth >= t.depth - depth_tolerance(t.depth)
-                {
-                    continue;
-                }
-                if others
-                    .nearest(&ray, x.toi, rays.near, per_m)
-                    .is_some_and(|h| h.id == cover)
-                {
-                    return Some(true);
-                }
-            }
-        }
-        Some(false)
     }
 
     /// A picture for people: each item's colour, shaded by how squarely
@@ -1029,6 +964,13 @@ impl IdRenderer for CpuRenderer {
         Some(CpuRenderer::target_pixels(self, scene, mask, cam, window))
     }
 
+    /// The count of [`CpuRenderer::target_pixels`], stopped as soon as it
+    /// is settled: the target's own pixels are cast first, so too few of
+    /// them settle it without casting the rest of the scene at all, and
+    /// then each of them either shows (settled once `need` do) or is
+    /// covered (settled once too few are left to reach `need`). `None`
+    /// when the window is big enough to share out between threads: there
+    /// the whole count, cast in parallel, is the quicker way.
     fn target_reaches(
         &mut self,
         scene: &Scene,
@@ -1037,9 +979,50 @@ impl IdRenderer for CpuRenderer {
         window: PixelRect,
         need: usize,
     ) -> Option<bool> {
-        CpuRenderer::target_reaches(self, scene, mask, cam, window, need)
+        let r = rect(cam, Some(window));
+        if parallel(r) {
+            return None;
+        }
+        if need == 0 {
+            return Some(true);
+        }
+        if r.is_empty() {
+            return Some(false);
+        }
+        let cast = TargetCast::of(scene, mask, cam, r);
+        let mut hits: Vec<(Ray, f64, Hit)> = Vec::new();
+        cast.each_hit(|ray, per_m, t| {
+            hits.push((*ray, per_m, *t));
+            None::<()>
+        });
+        if hits.len() < need {
+            return Some(false);
+        }
+        let others = cast.within(scene, cam, |id| !marked(mask, id));
+        let (mut seen, mut left) = (0, hits.len());
+        for (ray, per_m, t) in &hits {
+            left -= 1;
+            let covered = others
+                .nearest(ray, t.toi, cast.rays.near, *per_m)
+                .is_some_and(|h| h.before(t));
+            if !covered {
+                seen += 1;
+                if seen >= need {
+                    return Some(true);
+                }
+            } else if seen + left < need {
+                return Some(false);
+            }
+        }
+        Some(seen >= need)
     }
 
+    /// Settled at the first pixel that says so: at each of the target's
+    /// pixels the cover's own parts are cast first, and the rest of the
+    /// scene only where they lie in front of the target by more than the
+    /// depth tolerance (the pixel's nearest hit then decides, as in
+    /// [`CpuRenderer::target_pixels`]). `None` when the window is big
+    /// enough to share out between threads.
     fn target_covered_by(
         &mut self,
         scene: &Scene,
@@ -1048,7 +1031,33 @@ impl IdRenderer for CpuRenderer {
         cam: &Camera,
         window: PixelRect,
     ) -> Option<bool> {
-        CpuRenderer::target_covered_by(self, scene, mask, cover, cam, window)
+        let r = rect(cam, Some(window));
+        if parallel(r) {
+            return None;
+        }
+        if r.is_empty() || marked(mask, cover) {
+            return Some(false);
+        }
+        let cast = TargetCast::of(scene, mask, cam, r);
+        let mine = cast.within(scene, cam, |id| id == cover);
+        if mine.parts.is_empty() {
+            return Some(false);
+        }
+        let others = cast.within(scene, cam, |id| !marked(mask, id));
+        let near = cast.rays.near;
+        let found = cast.each_hit(|ray, per_m, t| {
+            // The cover's nearest hit; the pixel's nearest other hit is
+            // the cover's exactly when nothing else is nearer.
+            let x = mine.nearest(ray, t.toi, near, per_m)?;
+            if !x.before(t) || x.depth >= t.depth - depth_tolerance(t.depth) {
+                return None;
+            }
+            others
+                .nearest(ray, x.toi, near, per_m)
+                .is_some_and(|h| h.id == cover)
+                .then_some(())
+        });
+        Some(found.is_some())
     }
 
     fn name(&self) -> &'static str {

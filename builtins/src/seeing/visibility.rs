@@ -828,6 +828,34 @@ mod tests {
         assert!(compared.1 > 10, "{compared:?}");
     }
 
+    /// `n` boxes, balls and cylinders scattered 1.5 to 3.5 m ahead of the
+    /// origin, close enough to hide each other in part; at coordinates
+    /// rounded to 0.1 m with `round` (faces that meet exactly).
+    fn scattered(
+        st: &mut envision_interpreter::library::system::Rng,
+        n: usize,
+        round: bool,
+    ) -> World {
+        let objs: Vec<Object> = (0..n)
+            .map(|k| {
+                let mut r = || st.float();
+                let at = [1.5 + 2.0 * r(), -0.4 + 0.8 * r(), -0.3 + 0.6 * r()];
+                let at = if round {
+                    at.map(|x| (x * 10.0).round() / 10.0)
+                } else {
+                    at
+                };
+                let spec = match k % 3 {
+                    0 => ShapeSpec::Box(0.05 + 0.2 * r(), 0.05 + 0.2 * r(), 0.05 + 0.2 * r()),
+                    1 => ShapeSpec::Sphere(0.05 + 0.15 * r()),
+                    _ => ShapeSpec::Cylinder(0.03 + 0.1 * r(), 0.05 + 0.3 * r()),
+                };
+                obj(&format!("o{k}"), spec, at)
+            })
+            .collect();
+        world(objs)
+    }
+
     #[test]
     fn visible_settles_what_visibility_says() {
         // Random scenes in which things hide each other in part, seen from
@@ -838,19 +866,7 @@ mod tests {
         let (mut asked, mut yes, mut partial, mut settled) = (0, 0, 0, 0);
         for case in 0..30 {
             let n = 3 + case % 5;
-            let objs: Vec<Object> = (0..n)
-                .map(|k| {
-                    let mut r = || st.float();
-                    let at = [1.5 + 2.0 * r(), -0.5 + 1.0 * r(), -0.3 + 0.6 * r()];
-                    let spec = match k % 3 {
-                        0 => ShapeSpec::Box(0.05 + 0.2 * r(), 0.05 + 0.2 * r(), 0.05 + 0.2 * r()),
-                        1 => ShapeSpec::Sphere(0.05 + 0.15 * r()),
-                        _ => ShapeSpec::Cylinder(0.03 + 0.1 * r(), 0.05 + 0.3 * r()),
-                    };
-                    obj(&format!("o{k}"), spec, at)
-                })
-                .collect();
-            let w = world(objs);
+            let w = scattered(&mut st, n, false);
             let eye = [0.0, -0.4 + 0.8 * st.float(), -0.2 + 0.4 * st.float()];
             let c = cam_at(eye, [2.5, 0.0, 0.0]);
             for k in 0..n {
@@ -904,24 +920,7 @@ mod tests {
         let (mut pairs, mut covers, mut settled) = (0, 0, 0);
         for case in 0..30 {
             let n = 3 + case % 5;
-            let objs: Vec<Object> = (0..n)
-                .map(|k| {
-                    let mut r = || st.float();
-                    let at = [1.5 + 2.0 * r(), -0.4 + 0.8 * r(), -0.3 + 0.6 * r()];
-                    let at = if case % 3 == 0 {
-                        at.map(|x| (x * 10.0).round() / 10.0)
-                    } else {
-                        at
-                    };
-                    let spec = match k % 3 {
-                        0 => ShapeSpec::Box(0.05 + 0.2 * r(), 0.05 + 0.2 * r(), 0.05 + 0.2 * r()),
-                        1 => ShapeSpec::Sphere(0.05 + 0.15 * r()),
-                        _ => ShapeSpec::Cylinder(0.03 + 0.1 * r(), 0.05 + 0.3 * r()),
-                    };
-                    obj(&format!("o{k}"), spec, at)
-                })
-                .collect();
-            let w = world(objs);
+            let w = scattered(&mut st, n, case % 3 == 0);
             let c = cam_at([0.0, 0.0, 0.1], [2.5, 0.0, 0.0]);
             for k in 0..n {
                 let t = Target::Object(k);
