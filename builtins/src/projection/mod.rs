@@ -198,18 +198,27 @@ fn project_all(m: &mut Machine, args: &[Cell], opts: Option<Cell>) -> PResult<bo
             let (db, start, seeds, results, next, done) =
                 (db.clone(), &start, &seeds, &results, &next, &done);
             s.spawn(move || {
-                let mut w = Machine::new(db);
-                loop {
-                    let i = next.fetch_add(1, Ordering::SeqCst);
-                    if i >= n {
-                        break;
+                // With several workers, each casts its own rays (see
+                // `casting_alone`); a single worker may share them out.
+                let work = || {
+                    let mut w = Machine::new(db);
+                    loop {
+                        let i = next.fetch_add(1, Ordering::SeqCst);
+                        if i >= n {
+                            break;
+                        }
+                        let r = project_one(&mut w, start, seeds[i]);
+                        results.lock().unwrap_or_else(|e| e.into_inner())[i] = Some(r);
+                        let k = done.fetch_add(1, Ordering::SeqCst) + 1;
+                        if progress {
+                            eprint!("\rproject_all: {k}/{n} projections");
+                        }
                     }
-                    let r = project_one(&mut w, start, seeds[i]);
-                    results.lock().unwrap_or_else(|e| e.into_inner())[i] = Some(r);
-                    let k = done.fetch_add(1, Ordering::SeqCst) + 1;
-                    if progress {
-                        eprint!("\rproject_all: {k}/{n} projections");
-                    }
+                };
+                if threads > 1 {
+                    crate::seeing::raycast::casting_alone(work)
+                } else {
+                    work()
                 }
             });
         }

@@ -737,6 +737,30 @@ fn min_rows(r: PixelRect) -> usize {
 fn parallel(r: PixelRect) -> bool {
     ((r.x1 - r.x0) as usize) * ((r.y1 - r.y0) as usize) >= 2 * MIN_TASK_PIXELS
         && rayon::current_num_threads() > 1
+        && !ALONE.get()
+}
+
+thread_local! {
+    /// Set on a thread that is itself one of several working side by side
+    /// (a `project_all/3,4` worker, see [`casting_alone`]).
+    static ALONE: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Run `f` with every ray it casts cast on this thread. Threads that each
+/// run a projection already keep the cores busy; handing their rows to
+/// rayon's pool as well makes them wait for each other's rows and keeps
+/// the pool's threads spinning on the cores they need (`project_all/4`
+/// on 2 cores: 1.5 times faster than one thread with the pool, 2 times
+/// without it).
+pub fn casting_alone<R>(f: impl FnOnce() -> R) -> R {
+    struct Restore(bool);
+    impl Drop for Restore {
+        fn drop(&mut self) {
+            ALONE.set(self.0);
+        }
+    }
+    let _restore = Restore(ALONE.replace(true));
+    f()
 }
 
 /// `row` of every row of `r`, in order: shared out between threads when

@@ -1,14 +1,21 @@
 //! Atoms: interned names shared by every engine in the process.
 //!
 //! An atom is a `u32` index into one global table, so that comparing two atoms
-//! is comparing two integers and a term cell stays `Copy`. The table is behind
-//! a lock because projections run engines on several threads over one shared
-//! program; engines read it rarely (only when they need an atom's text), so the
-//! lock is not on the hot path. Atoms are never freed: the set of names a
-//! knowledge base uses is small and bounded.
+//! is comparing two integers and a term cell stays `Copy`. Projections run
+//! engines on several threads over one shared program, so the table is shared:
+//! interning a new name takes a lock, but reading an atom's text does not, and
+//! looking a known name up takes no lock after a thread's first time. Engines
+//! ask for atoms' texts all the time (builtins compare names, the world
+//! predicates read facts by name), and a read lock is an atomic write to one
+//! word every thread shares: two projection threads spent 44 % of their time
+//! passing that word between their cores. The texts are kept, besides the
+//! table, in slots that are written once and read with one atomic load.
+//! Atoms are never freed: the set of names a knowledge base uses is small and
+//! bounded.
 
 use rustc_hash::FxHashMap;
-use std::sync::{LazyLock, RwLock};
+use std::cell::RefCell;
+use std::sync::{LazyLock, OnceLock, RwLock};
 
 /// An interned atom.
 #[derive(Clone, Copy, PartialEq, Eq, Hash, Debug, PartialOrd, Ord)]
@@ -40,21 +47,65 @@ impl Interner {
         let i = self.names.len() as u32;
         self.names.push(s);
         self.index.insert(s, i);
+        // Before the atom is handed out: whoever gets it sees its text.
+        let _ = slot(i).set(s);
         i
     }
+}
+
+/// Slots in the first chunk of [`TEXTS`]; chunk `k` has `FIRST << k`, so
+/// 22 chunks hold every `u32`.
+const FIRST: u64 = 1024;
+
+/// The atoms' texts in chunks that are allocated once and never move, each
+/// slot written once (by the interner, under its lock) and read with one
+/// atomic load.
+static TEXTS: [OnceLock<Box<[OnceLock<&'static str>]>>; 23] = [const { OnceLock::new() }; 23];
+
+/// Which chunk of [`TEXTS`] holds atom `i`, and where in it.
+fn place(i: u32) -> (usize, usize) {
+    let m = i as u64 / FIRST + 1;
+    let k = 63 - m.leading_zeros() as u64;
+    (k as usize, (i as u64 - FIRST * ((1 << k) - 1)) as usize)
+}
+
+/// Atom `i`'s slot, its chunk allocated if need be (by the interner).
+fn slot(i: u32) -> &'static OnceLock<&'static str> {
+    let (k, j) = place(i);
+    let chunk = TEXTS[k].get_or_init(|| (0..FIRST << k).map(|_| OnceLock::new()).collect());
+    &chunk[j]
+}
+
+thread_local! {
+    /// The names this thread has looked up, so that a known name costs a
+    /// lookup in a map of the thread's own and no lock.
+    static KNOWN: RefCell<FxHashMap<&'static str, u32>> = RefCell::new(FxHashMap::default());
 }
 
 impl Atom {
     /// Intern `s`.
     pub fn new(s: &str) -> Atom {
-        if let Some(&i) = TABLE.read().expect("atom table").index.get(s) {
+        if let Some(i) = KNOWN.with_borrow(|k| k.get(s).copied()) {
             return Atom(i);
         }
-        Atom(TABLE.write().expect("atom table").intern(s))
+        let known = TABLE.read().expect("atom table").index.get(s).copied();
+        let i = match known {
+            Some(i) => i,
+            None => TABLE.write().expect("atom table").intern(s),
+        };
+        let a = Atom(i);
+        KNOWN.with_borrow_mut(|k| k.insert(a.name(), i));
+        a
     }
 
     /// The atom's text.
     pub fn name(self) -> &'static str {
+        let (k, j) = place(self.0);
+        if let Some(s) = TEXTS[k].get().and_then(|c| c[j].get()) {
+            return s;
+        }
+        // Not reached for an atom the table handed out (its slot is set
+        // first); the table itself says for any other.
         TABLE.read().expect("atom table").names[self.0 as usize]
     }
 
@@ -148,4 +199,70 @@ well_known! {
     CALLABLE = "callable",
     DOLLAR_CATCH_EXIT = "$catch_exit",
     DOLLAR_CALL_CLEANUP = "$call_cleanup",
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn chunks_cover_every_index_once() {
+        // Consecutive indices land in consecutive slots, chunk after chunk.
+        let mut last = place(0);
+        assert_eq!(last, (0, 0));
+        for i in 1..(FIRST as u32 * 40) {
+            let (k, j) = place(i);
+            if j == 0 {
+                assert_eq!(k, last.0 + 1, "a new chunk at {i}");
+                assert_eq!(
+                    last.1 as u64 + 1,
+                    FIRST << last.0,
+                    "the old one full at {i}"
+                );
+            } else {
+                assert_eq!((k, j), (last.0, last.1 + 1), "{i}");
+            }
+            last = (k, j);
+        }
+        assert_eq!(place(u32::MAX).0, 22);
+        assert!((place(u32::MAX).1 as u64) < FIRST << 22);
+    }
+
+    #[test]
+    fn threads_intern_and_read_the_same_atoms() {
+        // Several threads intern overlapping sets of new names (past the
+        // first chunk) and read texts back without the lock: every thread
+        // gets the same atom for a name, and its text.
+        let names: Vec<String> = (0..3000).map(|k| format!("atom_test_{k}")).collect();
+        let ids: Vec<Vec<u32>> = std::thread::scope(|s| {
+            let hs: Vec<_> = (0..4)
+                .map(|t| {
+                    let names = &names;
+                    s.spawn(move || {
+                        let order: Vec<usize> = if t % 2 == 0 {
+                            (0..names.len()).collect()
+                        } else {
+                            (0..names.len()).rev().collect()
+                        };
+                        let mut got = vec![0; names.len()];
+                        for i in order {
+                            let a = Atom::new(&names[i]);
+                            assert_eq!(a.name(), names[i]);
+                            assert_eq!(Atom::new(&names[i]), a, "again, from this thread's map");
+                            got[i] = a.0;
+                        }
+                        got
+                    })
+                })
+                .collect();
+            hs.into_iter()
+                .map(|h| h.join().expect("a thread"))
+                .collect()
+        });
+        for other in &ids[1..] {
+            assert_eq!(other, &ids[0]);
+        }
+        assert!(Atom::count() > 3000);
+        assert_eq!(atoms::NIL.name(), "[]");
+    }
 }
