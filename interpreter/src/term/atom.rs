@@ -76,6 +76,9 @@ fn slot(i: u32) -> &'static OnceLock<&'static str> {
     &chunk[j]
 }
 
+/// How many names a thread's map of known names holds at most.
+const KNOWN_MAX: usize = 4096;
+
 thread_local! {
     /// The names this thread has looked up, so that a known name costs a
     /// lookup in a map of the thread's own and no lock.
@@ -94,7 +97,15 @@ impl Atom {
             None => TABLE.write().expect("atom table").intern(s),
         };
         let a = Atom(i);
-        KNOWN.with_borrow_mut(|k| k.insert(a.name(), i));
+        KNOWN.with_borrow_mut(|k| {
+            // Bounded: a program that makes millions of atoms keeps only
+            // the table's copy of their index; the names asked for often
+            // come back after a clear.
+            if k.len() >= KNOWN_MAX {
+                k.clear();
+            }
+            k.insert(a.name(), i)
+        });
         a
     }
 
@@ -231,9 +242,10 @@ mod tests {
     #[test]
     fn threads_intern_and_read_the_same_atoms() {
         // Several threads intern overlapping sets of new names (past the
-        // first chunk) and read texts back without the lock: every thread
-        // gets the same atom for a name, and its text.
-        let names: Vec<String> = (0..3000).map(|k| format!("atom_test_{k}")).collect();
+        // first chunk, and more than a thread's map of known names holds,
+        // so it is cleared on the way) and read texts back without the
+        // lock: every thread gets the same atom for a name, and its text.
+        let names: Vec<String> = (0..6000).map(|k| format!("atom_test_{k}")).collect();
         let ids: Vec<Vec<u32>> = std::thread::scope(|s| {
             let hs: Vec<_> = (0..4)
                 .map(|t| {
@@ -262,7 +274,7 @@ mod tests {
         for other in &ids[1..] {
             assert_eq!(other, &ids[0]);
         }
-        assert!(Atom::count() > 3000);
+        assert!(Atom::count() > 6000);
         assert_eq!(atoms::NIL.name(), "[]");
     }
 }
