@@ -223,7 +223,9 @@ fn relation(m: &mut Machine, args: &[Cell], ask: Ask, name: &str, a: Cell) -> PR
                         }
                     },
                     // `visible` of one target needs only whether the
-                    // fraction reaches the threshold (1 or 0 stands for it).
+                    // fraction reaches the threshold: 1 or 0 stands for it
+                    // (1 reaches every threshold `visible` can say yes to,
+                    // 0 none it says no to).
                     Ask::Visible if only.is_some() => {
                         let yes = visibility::visible(w, &cam, t, r, cache, threshold);
                         (t, if yes { 1.0 } else { 0.0 }, Vec::new())
@@ -244,12 +246,7 @@ fn relation(m: &mut Machine, args: &[Cell], ask: Ask, name: &str, a: Cell) -> PR
             };
             match ask {
                 Ask::Visible => {
-                    let yes = if only.is_some() {
-                        f == 1.0
-                    } else {
-                        f >= threshold
-                    };
-                    if yes {
+                    if f >= threshold {
                         cells.push(ot);
                     }
                 }

@@ -498,26 +498,23 @@ pub fn visible(
         return none;
     };
     let (scene, mask) = scene_and_mask(w, &bodies);
+    // The fraction `visibility` gives (0 when nothing shows).
     let fraction = |seen: usize, full: usize| (seen as f64 / full as f64).min(1.0);
-    if let Some(seen) = cache.remembered(&scene, &mask, cam, win, r.name()) {
-        if seen == 0 {
-            return none;
-        }
-        let full = solo_count(w, cam, t, r);
-        return if full == 0 {
-            none
-        } else {
-            fraction(seen, full) >= threshold
-        };
+    let remembered = cache.remembered(&scene, &mask, cam, win, r.name());
+    if remembered == Some(0) {
+        return none;
     }
     let full = solo_count(w, cam, t, r);
     if full == 0 {
         // `visibility` is 0 whatever the full render shows.
         return none;
     }
+    if let Some(seen) = remembered {
+        return fraction(seen, full) >= threshold;
+    }
     // The fewest pixels that make the fraction reach the threshold (the
     // fraction grows with the count); none reaches a threshold above 1.
-    let reaches = |seen: usize| seen > 0 && fraction(seen, full) >= threshold;
+    let reaches = |seen: usize| fraction(seen, full) >= threshold;
     let need = if none {
         Some(0)
     } else if !reaches(full) {
@@ -537,14 +534,7 @@ pub fn visible(
     };
     match r.target_reaches(&scene, &mask, cam, win, need) {
         Some(b) => b,
-        None => {
-            let seen = cache.target(r, &scene, &mask, cam, win, None).seen;
-            if seen == 0 {
-                none
-            } else {
-                fraction(seen, full) >= threshold
-            }
-        }
+        None => fraction(cache.target(r, &scene, &mask, cam, win, None).seen, full) >= threshold,
     }
 }
 
@@ -866,7 +856,7 @@ mod tests {
         let (mut asked, mut yes, mut partial, mut settled) = (0, 0, 0, 0);
         for case in 0..30 {
             let n = 3 + case % 5;
-            let w = scattered(&mut st, n, false);
+            let w = scattered(&mut st, n, case % 3 == 1);
             let eye = [0.0, -0.4 + 0.8 * st.float(), -0.2 + 0.4 * st.float()];
             let c = cam_at(eye, [2.5, 0.0, 0.0]);
             for k in 0..n {

@@ -54,7 +54,7 @@ impl Interner {
 }
 
 /// Slots in the first chunk of [`TEXTS`]; chunk `k` has `FIRST << k`, so
-/// 22 chunks hold every `u32`.
+/// 23 chunks hold every `u32`.
 const FIRST: u64 = 1024;
 
 /// The atoms' texts in chunks that are allocated once and never move, each
