@@ -113,6 +113,62 @@ pub enum Instr {
     Fail,
 }
 
+/// How one subterm of a compiled head meets its heap cell (see
+/// [`HeadOp`]): the first occurrence of a variable, a later one, a small
+/// constant, or anything else as its template (unified or built by the
+/// general walk).
+#[derive(Clone, Copy, Debug)]
+pub enum Sub {
+    /// The first occurrence of slot `n`: the slot takes the cell.
+    First(u32),
+    /// A later occurrence of slot `n`: unify.
+    Val(u32),
+    /// An atom or a small integer.
+    Const(Cell),
+    /// Any other template cell (nested compounds, floats, big integers,
+    /// strings).
+    Tmpl(Cell),
+}
+
+/// One step of a compiled head, WAM-style: the head's arguments are matched
+/// against the argument registers in order, each by the instruction its
+/// shape needs, instead of a walk that asks every template cell what it is
+/// at every call. A list or structure argument runs in read mode against a
+/// heap term of its shape and in write mode (building it) against an
+/// unbound variable.
+#[derive(Clone, Copy, Debug)]
+pub enum HeadOp {
+    /// Argument `a` is the first occurrence of slot `n`.
+    First(u32, u32),
+    /// Argument `a` is a later occurrence of slot `n`.
+    Val(u32, u32),
+    /// Argument `a` is an atom or a small integer.
+    Const(u32, Cell),
+    /// Argument `a` is `[S0|S1]`.
+    List(u32, Sub, Sub),
+    /// Argument `a` is a structure whose header is the cell, with its
+    /// arguments' subterms at `Clause::subs[i..i + arity]`.
+    Struct(u32, Cell, u32),
+    /// Argument `a` is any other template (floats, big integers, strings).
+    Tmpl(u32, Cell),
+}
+
+/// How a chain rule (`H :- G.`) builds one argument of its goal from the
+/// head's slots, decided when the clause is compiled: whether a variable
+/// was set by the head is known then, not tested at every call.
+#[derive(Clone, Copy, Debug)]
+pub enum Put {
+    /// A slot the head set (or an earlier argument made).
+    Slot(u32),
+    /// The first occurrence of a variable the head does not have: a new
+    /// heap variable, kept in the slot for later arguments.
+    Fresh(u32),
+    /// An atom, a small integer or a float.
+    Const(Cell),
+    /// A template to build.
+    Build(Cell),
+}
+
 /// A compiled clause.
 pub struct Clause {
     /// Template cells; see the module doc.
@@ -127,6 +183,18 @@ pub struct Clause {
     pub body: Vec<Instr>,
     /// First-argument key.
     pub key: Key,
+    /// The head, compiled (see [`HeadOp`]).
+    pub head_ops: Vec<HeadOp>,
+    /// The subterms of the head's structure arguments.
+    pub subs: Vec<Sub>,
+    /// Slots from this one on are reset to unset on entry: variables first
+    /// met inside a template the general walk handles, and variables the
+    /// head does not have. The head's instructions set every slot below it
+    /// before it is read.
+    pub reset_from: u32,
+    /// The goal's arguments of a chain rule (a body of one call), compiled;
+    /// empty for any other clause.
+    pub chain: Vec<Put>,
     /// Big integers of the template.
     pub bigs: Vec<Arc<BigInt>>,
     /// Strings of the template.
@@ -439,8 +507,36 @@ impl<'a, S: Store> Compiler<'a, S> {
     }
 
     fn finish(self, head: u32, arity: u32, key: Key, term: FlatTerm) -> (Clause, Vec<Cell>) {
+        let (head_ops, subs, reset_from, mut seen) =
+            compile_head(&self.cells, head, arity, self.nvars);
+        let chain = match self.body.as_slice() {
+            [Instr::Call(p, base)] => (0..p.arity)
+                .map(|k| {
+                    let t = self.cells[(base + k) as usize];
+                    match t {
+                        Cell::Ref(n) => {
+                            if std::mem::replace(&mut seen[n as usize], true) {
+                                Put::Slot(n)
+                            } else {
+                                Put::Fresh(n)
+                            }
+                        }
+                        Cell::Atom(_) | Cell::Int(_) | Cell::Flt(_) => Put::Const(t),
+                        _ => {
+                            template_vars(&self.cells, t, |n| seen[n as usize] = true);
+                            Put::Build(t)
+                        }
+                    }
+                })
+                .collect(),
+            _ => Vec::new(),
+        };
         (
             Clause {
+                head_ops,
+                subs,
+                reset_from,
+                chain,
                 cells: self.cells,
                 head,
                 arity,
@@ -456,6 +552,111 @@ impl<'a, S: Store> Compiler<'a, S> {
             self.var_cells,
         )
     }
+}
+
+/// The slots of the variables of template `t`, each given to `f`.
+fn template_vars(cells: &[Cell], t: Cell, mut f: impl FnMut(u32)) {
+    let mut work = vec![t];
+    while let Some(c) = work.pop() {
+        match c {
+            Cell::Ref(n) => f(n),
+            Cell::Lst(i) => {
+                work.push(cells[i as usize]);
+                work.push(cells[i as usize + 1]);
+            }
+            Cell::Cmp(i) => {
+                if let Cell::Fun(_, n) = cells[i as usize] {
+                    for k in 1..=n {
+                        work.push(cells[(i + k) as usize]);
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+}
+
+/// Compile the head whose argument cells are `cells[head..head + arity]`
+/// into instructions. Also returns the slot from which the clause's slots
+/// must be reset on entry (see [`Clause::reset_from`]) and which slots the
+/// head sets.
+#[allow(clippy::type_complexity)]
+fn compile_head(
+    cells: &[Cell],
+    head: u32,
+    arity: u32,
+    nvars: u32,
+) -> (Vec<HeadOp>, Vec<Sub>, u32, Vec<bool>) {
+    let mut seen = vec![false; nvars as usize];
+    let mut reset_from = nvars;
+    let mut ops = Vec::with_capacity(arity as usize);
+    let mut subs = Vec::new();
+    // A template's variables are met by the general walk, which tells a
+    // first occurrence by the unset marker.
+    let template = |t: Cell, seen: &mut Vec<bool>, reset_from: &mut u32| {
+        template_vars(cells, t, |n| {
+            if !seen[n as usize] {
+                seen[n as usize] = true;
+                *reset_from = (*reset_from).min(n);
+            }
+        })
+    };
+    let sub = |t: Cell, seen: &mut Vec<bool>, reset_from: &mut u32| match t {
+        Cell::Ref(n) => {
+            if seen[n as usize] {
+                Sub::Val(n)
+            } else {
+                seen[n as usize] = true;
+                Sub::First(n)
+            }
+        }
+        Cell::Atom(_) | Cell::Int(_) => Sub::Const(t),
+        _ => {
+            template(t, seen, reset_from);
+            Sub::Tmpl(t)
+        }
+    };
+    for a in 0..arity {
+        let t = cells[(head + a) as usize];
+        let op = match t {
+            Cell::Ref(n) => {
+                if seen[n as usize] {
+                    HeadOp::Val(a, n)
+                } else {
+                    seen[n as usize] = true;
+                    HeadOp::First(a, n)
+                }
+            }
+            Cell::Atom(_) | Cell::Int(_) => HeadOp::Const(a, t),
+            Cell::Lst(i) => {
+                let s0 = sub(cells[i as usize], &mut seen, &mut reset_from);
+                let s1 = sub(cells[i as usize + 1], &mut seen, &mut reset_from);
+                HeadOp::List(a, s0, s1)
+            }
+            Cell::Cmp(i) => {
+                let f = cells[i as usize];
+                let n = match f {
+                    Cell::Fun(_, n) => n,
+                    _ => 0,
+                };
+                let at = subs.len() as u32;
+                for k in 1..=n {
+                    let s = sub(cells[(i + k) as usize], &mut seen, &mut reset_from);
+                    subs.push(s);
+                }
+                HeadOp::Struct(a, f, at)
+            }
+            _ => {
+                template(t, &mut seen, &mut reset_from);
+                HeadOp::Tmpl(a, t)
+            }
+        };
+        ops.push(op);
+    }
+    if let Some(n) = seen.iter().position(|s| !s) {
+        reset_from = reset_from.min(n as u32);
+    }
+    (ops, subs, reset_from, seen)
 }
 
 /// Split a clause term into head and body, checking the head (ISO 7.5.1).

@@ -36,7 +36,7 @@ pub mod unify;
 mod tests;
 
 use crate::term::{atoms, Atom, Cell, FlatTerm, Store};
-use compile::{Clause, Instr, Key};
+use compile::{Clause, Instr, Key, Put};
 use database::{Database, NativeFn, Predicate};
 use error::{Culprit, PResult, PrologError};
 pub use heap::Heap;
@@ -747,30 +747,36 @@ impl Machine {
         if self.slots.len() < nv {
             self.slots.resize(nv, UNSET);
         }
-        self.slots[..nv].fill(UNSET);
-        for k in 0..cl.arity as usize {
-            let t = cl.cells[cl.head as usize + k];
-            let a = self.areg[k];
-            if !self.unify_head(cl, t, a) {
-                return false;
-            }
+        self.slots[cl.reset_from as usize..nv].fill(UNSET);
+        if !self.run_head(cl) {
+            return false;
         }
         if cl.body.is_empty() {
             self.cont = cont;
             return true;
         }
         if cl.body.len() == 1 {
-            if let Instr::Call(p, argbase) = &cl.body[0] {
+            if let Instr::Call(p, _) = &cl.body[0] {
                 // A chain rule `H :- G.`: build G's arguments straight from
                 // the head's bindings and call it with the caller's
                 // continuation. No frame is needed (binarisation).
                 let p: &Predicate = p;
-                self.areg.clear();
-                for k in 0..p.arity {
-                    let t = cl.cells[(argbase + k) as usize];
-                    let v = self.build_arg(cl, t, None);
-                    self.areg.push(v);
+                let mut areg = std::mem::take(&mut self.areg);
+                areg.clear();
+                for put in cl.chain.iter() {
+                    let v = match *put {
+                        Put::Slot(n) => self.slots[n as usize],
+                        Put::Fresh(n) => {
+                            let v = self.heap.new_var();
+                            self.slots[n as usize] = v;
+                            v
+                        }
+                        Put::Const(c) => c,
+                        Put::Build(t) => self.build(cl, t, None),
+                    };
+                    areg.push(v);
                 }
+                self.areg = areg;
                 self.pending = Some(p as *const Predicate);
                 self.next = cont;
                 return true;

@@ -7,7 +7,7 @@
 //! compound pairs it remembers the pairs it has seen and treats a pair seen
 //! before as unified (co-inductive unification, as SWI-Prolog does).
 
-use super::compile::Clause;
+use super::compile::{Clause, HeadOp, Sub};
 use super::{is_unset, Machine};
 use crate::term::{Cell, Store};
 use num_bigint::BigInt;
@@ -167,100 +167,139 @@ impl Machine {
         seen.get_or_insert_with(FxHashSet::default).insert((x, y))
     }
 
-    /// Unify template cell `t` of clause `cl` (head position, variables in
-    /// the slots) with heap cell `h`.
-    pub(crate) fn unify_head(&mut self, cl: &Clause, t: Cell, h: Cell) -> bool {
-        // Fast paths for the common shapes: a variable or a constant.
-        match t {
-            Cell::Ref(n) => {
-                let s = self.slots[n as usize];
-                if is_unset(s) {
-                    self.slots[n as usize] = h;
-                    return true;
+    /// Run the compiled head of `cl` against the argument registers (see
+    /// [`HeadOp`]); the slots from `cl.reset_from` on are unset.
+    #[inline(always)]
+    pub(crate) fn run_head(&mut self, cl: &Clause) -> bool {
+        for op in cl.head_ops.iter() {
+            let ok = match *op {
+                HeadOp::First(a, n) => {
+                    self.slots[n as usize] = self.areg[a as usize];
+                    true
                 }
-                return self.unify(s, h);
-            }
-            Cell::Atom(_) | Cell::Int(_) => {
-                let h = self.heap.deref(h);
-                return match h {
-                    Cell::Ref(a) => {
-                        self.bind(a, t);
-                        true
-                    }
-                    _ => h == t,
-                };
-            }
-            Cell::Lst(i) => {
-                // `[H|T]` against a list: the usual head of a list-walking
-                // clause. Each side's first-seen variable just names the
-                // heap cell, no stack needed.
-                let h = self.heap.deref(h);
-                if let Cell::Ref(a) = h {
-                    // Building `[X|T]` whose two cells are variables or
-                    // constants (`concatenate`'s output argument): two
-                    // pushes, no builder.
-                    let (t0, t1) = (cl.cells[i as usize], cl.cells[i as usize + 1]);
-                    if flat_cell(t0) && flat_cell(t1) {
-                        let d = self.heap.len() as u32;
-                        let v0 = self.head_cell(t0, d);
-                        let v1 = self.head_cell(t1, d + 1);
-                        self.heap.cells.push(v0);
-                        self.heap.cells.push(v1);
-                        self.bind(a, Cell::Lst(d));
-                        return true;
-                    }
-                    let s = self.build(cl, t, None);
-                    self.bind(a, s);
-                    return true;
+                HeadOp::Val(a, n) => {
+                    let (s, h) = (self.slots[n as usize], self.areg[a as usize]);
+                    self.unify(s, h)
                 }
-                if let Cell::Lst(j) = h {
-                    for k in 0..2 {
-                        let tk = cl.cells[(i + k) as usize];
-                        let hk = Cell::Ref(j + k);
-                        let ok = match tk {
-                            Cell::Ref(n) => {
-                                let s = self.slots[n as usize];
-                                if is_unset(s) {
-                                    self.slots[n as usize] = hk;
-                                    true
-                                } else {
-                                    self.unify(s, hk)
+                HeadOp::Const(a, c) => {
+                    let h = self.heap.deref(self.areg[a as usize]);
+                    match h {
+                        Cell::Ref(x) => {
+                            self.bind(x, c);
+                            true
+                        }
+                        _ => h == c,
+                    }
+                }
+                HeadOp::List(a, s0, s1) => {
+                    let h = self.heap.deref(self.areg[a as usize]);
+                    match h {
+                        Cell::Lst(j) => self.sub_read(cl, s0, j) && self.sub_read(cl, s1, j + 1),
+                        Cell::Ref(x) => {
+                            let d = self.heap.len() as u32;
+                            self.heap.cells.push(Cell::Ref(d));
+                            self.heap.cells.push(Cell::Ref(d + 1));
+                            self.sub_write(cl, s0, d);
+                            self.sub_write(cl, s1, d + 1);
+                            self.bind(x, Cell::Lst(d));
+                            true
+                        }
+                        _ => false,
+                    }
+                }
+                HeadOp::Struct(a, f, at) => {
+                    let n = match f {
+                        Cell::Fun(_, n) => n,
+                        _ => 0,
+                    };
+                    let h = self.heap.deref(self.areg[a as usize]);
+                    match h {
+                        Cell::Cmp(j) => {
+                            if self.heap.cells[j as usize] != f {
+                                return false;
+                            }
+                            for k in 0..n {
+                                let s = cl.subs[(at + k) as usize];
+                                if !self.sub_read(cl, s, j + 1 + k) {
+                                    return false;
                                 }
                             }
-                            _ => self.unify_head_general(cl, tk, hk),
-                        };
-                        if !ok {
-                            return false;
+                            true
                         }
+                        Cell::Ref(x) => {
+                            let d = self.heap.len() as u32;
+                            self.heap.cells.push(f);
+                            for k in 1..=n {
+                                self.heap.cells.push(Cell::Ref(d + k));
+                            }
+                            for k in 0..n {
+                                let s = cl.subs[(at + k) as usize];
+                                self.sub_write(cl, s, d + 1 + k);
+                            }
+                            self.bind(x, Cell::Cmp(d));
+                            true
+                        }
+                        _ => false,
                     }
-                    return true;
                 }
+                HeadOp::Tmpl(a, t) => {
+                    let h = self.areg[a as usize];
+                    self.unify_head_general(cl, t, h)
+                }
+            };
+            if !ok {
+                return false;
             }
-            _ => {}
         }
-        self.unify_head_general(cl, t, h)
+        true
     }
 
-    /// The heap cell for template cell `t` (a variable or a constant, see
-    /// [`flat_cell`]) that goes to the new cell at `d`: a first-seen
-    /// variable becomes that cell itself.
+    /// A subterm of a compiled head against the heap cell at `addr` (read
+    /// mode).
     #[inline(always)]
-    fn head_cell(&mut self, t: Cell, d: u32) -> Cell {
-        match t {
-            Cell::Ref(m) => {
-                let s = self.slots[m as usize];
-                if is_unset(s) {
-                    self.slots[m as usize] = Cell::Ref(d);
-                    Cell::Ref(d)
-                } else {
-                    s
+    fn sub_read(&mut self, cl: &Clause, s: Sub, addr: u32) -> bool {
+        match s {
+            Sub::First(n) => {
+                self.slots[n as usize] = self.heap.cells[addr as usize];
+                true
+            }
+            Sub::Val(n) => {
+                let v = self.slots[n as usize];
+                self.unify(v, Cell::Ref(addr))
+            }
+            Sub::Const(c) => {
+                let h = self.heap.deref(self.heap.cells[addr as usize]);
+                match h {
+                    Cell::Ref(x) => {
+                        self.bind(x, c);
+                        true
+                    }
+                    _ => h == c,
                 }
             }
-            other => other,
+            Sub::Tmpl(t) => self.unify_head_general(cl, t, Cell::Ref(addr)),
         }
     }
 
-    /// The general case of [`Machine::unify_head`], over an explicit stack.
+    /// A subterm of a compiled head built into the new cell at `addr`,
+    /// which holds an unbound variable (write mode).
+    #[inline(always)]
+    fn sub_write(&mut self, cl: &Clause, s: Sub, addr: u32) {
+        let v = match s {
+            Sub::First(n) => {
+                self.slots[n as usize] = Cell::Ref(addr);
+                return;
+            }
+            Sub::Val(n) => self.slots[n as usize],
+            Sub::Const(c) => c,
+            Sub::Tmpl(t) => self.build(cl, t, None),
+        };
+        self.heap.cells[addr as usize] = v;
+    }
+
+    /// Unify template cell `t` of clause `cl` (head position, variables in
+    /// the slots) with heap cell `h`, over an explicit stack: the general
+    /// case of [`Machine::run_head`].
     fn unify_head_general(&mut self, cl: &Clause, t: Cell, h: Cell) -> bool {
         let mut stack = std::mem::take(&mut self.hstack);
         stack.clear();
@@ -345,16 +384,6 @@ impl Machine {
         }
         true
     }
-}
-
-/// Is template cell `t` a variable or a constant that needs nothing from
-/// the clause's side tables (so that [`Machine::head_cell`] can copy it)?
-#[inline(always)]
-fn flat_cell(t: Cell) -> bool {
-    matches!(
-        t,
-        Cell::Ref(_) | Cell::Atom(_) | Cell::Int(_) | Cell::Flt(_)
-    )
 }
 
 /// Rank of a term's type in the standard order (ISO 7.2): variables, then
