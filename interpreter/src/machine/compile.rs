@@ -83,6 +83,37 @@ impl Key {
     }
 }
 
+impl Key {
+    /// The key as one word for the scan of a short clause list: 0 for
+    /// `Any` (and `Other`, which so matches every call: the scan is only a
+    /// filter, head unification decides); atoms by their number, anything
+    /// else by a hash of its value, with the kind in the low three bits.
+    /// Two different keys may share a word (two integers, say); a clause
+    /// is then tried and its head fails, as it would have without the
+    /// filter.
+    #[inline(always)]
+    pub fn word(self) -> u64 {
+        const MIX: u64 = 0x9E37_79B9_7F4A_7C15;
+        let h = |x: u64, tag: u64| (x.wrapping_mul(MIX) & !7) | tag;
+        match self {
+            Key::Any | Key::Other => 0,
+            Key::Atom(a) => ((a.0 as u64) << 3) | 1,
+            Key::Int(i) => h(i as u64, 2),
+            Key::Flt(b) => h(b, 3),
+            Key::Fun(f, n) => h(((f.0 as u64) << 32) | n as u64, 4),
+            Key::Big(x) => (x & !7) | 5,
+            Key::Str(x) => (x & !7) | 6,
+        }
+    }
+
+    /// Could a clause of key word `clause` match a call of key word
+    /// `call`? (See [`Key::word`].)
+    #[inline(always)]
+    pub fn words_match(clause: u64, call: u64) -> bool {
+        clause == call || clause == 0 || call == 0
+    }
+}
+
 fn hash_of<T: std::hash::Hash + ?Sized>(v: &T) -> u64 {
     use std::hash::{BuildHasher, BuildHasherDefault};
     BuildHasherDefault::<rustc_hash::FxHasher>::default().hash_one(v)
@@ -183,6 +214,8 @@ pub struct Clause {
     pub body: Vec<Instr>,
     /// First-argument key.
     pub key: Key,
+    /// The key as a word ([`Key::word`]), for the scan of short lists.
+    pub kw: u64,
     /// The head, compiled (see [`HeadOp`]).
     pub head_ops: Vec<HeadOp>,
     /// The subterms of the head's structure arguments.
@@ -214,6 +247,16 @@ pub struct Clause {
 }
 
 impl Clause {
+    /// Template cell `i`, for an index the compiler made: a call's
+    /// argument cells and a block's cells lie inside `cells`, so the
+    /// solver reads them without a bounds check.
+    #[inline(always)]
+    pub(crate) fn template_cell(&self, i: u32) -> Cell {
+        debug_assert!((i as usize) < self.cells.len());
+        // SAFETY: see above; `cells` is never changed after compiling.
+        unsafe { *self.cells.get_unchecked(i as usize) }
+    }
+
     /// Is the clause visible to a call made at generation `g`?
     #[inline]
     pub fn alive_at(&self, g: u64) -> bool {
@@ -537,6 +580,7 @@ impl<'a, S: Store> Compiler<'a, S> {
                 subs,
                 reset_from,
                 chain,
+                kw: key.word(),
                 cells: self.cells,
                 head,
                 arity,

@@ -183,6 +183,28 @@ impl ClauseList {
         self.find_indexed(key, from, accept)
     }
 
+    /// [`ClauseList::find`] with the call's key also as a word
+    /// ([`Key::word`]): a short list is scanned comparing words, and the
+    /// key itself is asked for only when the list's index answers.
+    #[inline(always)]
+    pub fn find_word(
+        &self,
+        kw: u64,
+        key: impl FnOnce() -> Key,
+        from: usize,
+        mut accept: impl FnMut(&Arc<Clause>) -> bool,
+    ) -> Option<usize> {
+        if self.len < INDEX_MIN || kw == 0 {
+            let cs: &[Arc<Clause>] = self;
+            return cs.get(from..).and_then(|rest| {
+                rest.iter()
+                    .position(|c| Key::words_match(c.kw, kw) && accept(c))
+                    .map(|i| i + from)
+            });
+        }
+        self.find_indexed(key(), from, accept)
+    }
+
     fn find_indexed(
         &self,
         key: Key,

@@ -541,7 +541,7 @@ impl Machine {
         };
         self.heap.cells.reserve(n as usize);
         for k in 0..n {
-            let tc = cl.cells[(start + k) as usize];
+            let tc = cl.template_cell(start + k);
             let d = self.heap.cells.len() as u32;
             let v = match tc {
                 Cell::Ref(m) => match base {
@@ -672,10 +672,13 @@ impl Machine {
                     let (ab, na) = (cp.args_base as usize, cp.nargs as usize);
                     self.areg.clear();
                     self.areg.extend_from_slice(&self.argstack[ab..ab + na]);
-                    let key = self.call_key();
-                    let later = clauses.find(key, start + 1, |c| {
-                        c.alive_at(gen) && self.head_may_match(c)
-                    });
+                    let kw = self.call_word();
+                    let later = clauses.find_word(
+                        kw,
+                        || self.call_key(),
+                        start + 1,
+                        |c| c.alive_at(gen) && self.head_may_match(c),
+                    );
                     match later {
                         Some(nx) => {
                             if let CpKind::Clauses { next, .. } = &mut self.cps[i].kind {
@@ -729,6 +732,21 @@ impl Machine {
         }
     }
 
+    /// The call's first-argument key as a word ([`Key::word`]), without
+    /// building the key for the common cells.
+    #[inline(always)]
+    fn call_word(&self) -> u64 {
+        let Some(&a) = self.areg.first() else {
+            return 0;
+        };
+        match self.heap.deref(a) {
+            Cell::Ref(_) => 0,
+            Cell::Atom(a) => Key::Atom(a).word(),
+            Cell::Lst(_) => Key::Fun(atoms::DOT, 2).word(),
+            c => Key::of(&self.heap, c).word(),
+        }
+    }
+
     #[inline(always)]
     fn call_key(&self) -> Key {
         match self.areg.first() {
@@ -748,7 +766,8 @@ impl Machine {
             self.slots.resize(nv, UNSET);
         }
         self.slots[cl.reset_from as usize..nv].fill(UNSET);
-        if !self.run_head(cl) {
+        // `run_head` reads the registers unchecked (see `Machine::reg`).
+        if self.areg.len() < cl.arity as usize || !self.run_head(cl) {
             return false;
         }
         if cl.body.is_empty() {
@@ -765,10 +784,10 @@ impl Machine {
                 areg.clear();
                 for put in cl.chain.iter() {
                     let v = match *put {
-                        Put::Slot(n) => self.slots[n as usize],
+                        Put::Slot(n) => self.slot(n),
                         Put::Fresh(n) => {
                             let v = self.heap.new_var();
-                            self.slots[n as usize] = v;
+                            self.set_slot(n, v);
                             v
                         }
                         Put::Const(c) => c,
@@ -809,15 +828,20 @@ impl Machine {
         // `clause_snapshot` call, and nothing below calls it (a chain rule
         // leaves its goal pending for the run loop).
         let clauses: &database::ClauseList = unsafe { &*clauses };
-        let key = self.call_key();
+        let kw = self.call_word();
         let gen = database::GENERATION.load(Ordering::Acquire);
-        let Some(i) = clauses.find(key, 0, |c| c.alive_at(gen)) else {
+        let Some(i) = clauses.find_word(kw, || self.call_key(), 0, |c| c.alive_at(gen)) else {
             if clauses.is_empty() && !pred.defined.load(Ordering::Relaxed) && !pred.is_dynamic() {
                 return self.unknown_procedure(pred);
             }
             return Ok(false);
         };
-        let later = clauses.find(key, i + 1, |c| c.alive_at(gen) && self.head_may_match(c));
+        let later = clauses.find_word(
+            kw,
+            || self.call_key(),
+            i + 1,
+            |c| c.alive_at(gen) && self.head_may_match(c),
+        );
         let cut_b = self.cps.len() as u32;
         if let Some(j) = later {
             let snapshot = self.pcache[pred.id as usize]
@@ -1146,7 +1170,7 @@ impl Machine {
                     let p: &Predicate = unsafe { &*p };
                     self.areg.clear();
                     for k in 0..p.arity {
-                        let t = cl.cells[(base + k) as usize];
+                        let t = cl.template_cell(base + k);
                         let v = self.build_arg(cl, t, Some(vars));
                         self.areg.push(v);
                     }

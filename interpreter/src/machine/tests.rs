@@ -444,3 +444,129 @@ fn garbage_collection_statistics_are_real_figures() {
         vec!["ok"]
     );
 }
+
+/// Heads of every shape the head compiler handles (first and later
+/// occurrences, constants, lists and structures in read and write mode,
+/// nested templates, floats, big integers, strings, variables first met
+/// inside a nested term and used again after it), and chain rules whose
+/// goal has variables the head does not. Each call's answers through the
+/// compiled clauses must be variants of its answers through `clause/2`,
+/// whose general unification of the stored clause term is the oracle.
+const HEADS: &str = r#"
+:- dynamic h/2, l/3, s/3, c/5, n/3, k/2, w/3.
+h(X, X).
+h([X|X], X).
+h(f(X, [X|Y]), Y).
+h([a, b|T], T).
+l([X|L1], L2, [X|L3]) :- l(L1, L2, L3).
+l([], L, L).
+s(g(h(X), Y), X, Y).
+s(g(X, k(X)), [X|Z], Z).
+s(f(1.5, "str", 12345678901234567890123, -0.0), a, b).
+c(a, 1, 2.5, "s", 123456789012345678901234567890).
+c(X, Y, [Y|X], f(X, Y, Z), Z).
+n(f(g(A, B), A), [B|C], C).
+n(p([X|Y], Y), X, q).
+k(X, Y) :- k2(Y, Z, f(Z, X), _W).
+k(X, [X|T]) :- k2(T, _, _, _).
+k2(1, a, f(a, b), w).
+k2([], b, _, _).
+w(X, g(X, Y), Y) :- w2(Y, [X, Y, Z], Z).
+w2(Y, [_, Y, Y], Y).
+"#;
+
+#[test]
+fn compiled_heads_unify_as_clause_terms_do() {
+    let mut m = machine(HEADS);
+    let calls = [
+        "h(A, B)",
+        "h(1, B)",
+        "h(A, 2)",
+        "h(1, 1)",
+        "h([a|a], a)",
+        "h([a|b], B)",
+        "h(f(1, [1|t]), B)",
+        "h(f(A, [2|t]), B)",
+        "h(f(A, B), t)",
+        "h([a, b, c], B)",
+        "h([A, B|C], [c])",
+        "h([a, x|T], B)",
+        "h(A, [a])",
+        "l([1, 2], [3], R)",
+        "l(A, B, [1, 2])",
+        "l([1|A], B, [C, 2, 3])",
+        "l(A, [x], [y, x])",
+        "s(A, B, C)",
+        "s(g(h(1), 2), B, C)",
+        "s(g(A, k(A)), B, C)",
+        "s(g(1, k(2)), B, C)",
+        "s(g(A, k(1)), [A, e], Z)",
+        "s(f(1.5, \"str\", 12345678901234567890123, -0.0), A, B)",
+        "s(f(1.5, \"other\", B, C), A, D)",
+        "s(f(F, S, I, Z), A, B)",
+        "s(f(1.5, \"str\", 12345678901234567890124, -0.0), A, B)",
+        "c(A, B, C, D, E)",
+        "c(a, 1, 2.5, \"s\", 123456789012345678901234567890)",
+        "c(a, 1, 2.5, \"s\", 123456789012345678901234567891)",
+        "c(q, r, [r|q], f(q, r, z), E)",
+        "c(q, r, [s|q], D, E)",
+        "c(A, B, C, f(A, B, 7), 7)",
+        "c(2.5, B, C, D, E)",
+        "n(A, B, C)",
+        "n(f(g(1, 2), 1), [2, 3], C)",
+        "n(f(g(1, 2), 3), B, C)",
+        "n(p([1, 2], [2]), A, B)",
+        "n(p(A, [z]), 1, q)",
+        "n(p([a|b], c), A, B)",
+        "k(A, B)",
+        "k(1, B)",
+        "k(A, [x|B])",
+        "k(A, 1)",
+        "k(a, [b])",
+        "w(A, B, C)",
+        "w(1, g(A, B), C)",
+        "w(A, g(1, 2), 2)",
+        "w(A, g(B, 2), 3)",
+    ];
+    for call in calls {
+        let q = format!(
+            "G = {call}, copy_term(G, G1), copy_term(G, G2), \
+             findall(G1, G1, L1), findall(G2, (clause(G2, B), call(B)), L2), \
+             ( L1 =@= L2 -> X = same ; X = differ(L1, L2) )"
+        );
+        assert_eq!(answers(&mut m, &q), vec!["same".to_string()], "{call}");
+    }
+    // The oracle is not vacuous: the answers themselves, by hand.
+    let expect = [
+        ("findall(B, h([a, b, c], B), X)", "[[a,b,c],[c]]"),
+        ("findall(C, l([1|A], B, [C, 2, 3]), X)", "[1,1,1]"),
+        (
+            "findall(A-Z, s(g(A, k(1)), [1, e], Z), X)",
+            "[h([1,e])-k(1),1-[e]]",
+        ),
+        (
+            "findall(B, k(A, B), X), X = [1, [], [V|1], [W]], V \\== W",
+            "[1,[],[_|1],[_]]",
+        ),
+        ("findall(A-B-C, w(A, B, C), [X])", "_-g(_,_)-_"),
+    ];
+    for (q, x) in expect {
+        let got = answers(&mut m, q);
+        assert_eq!(got.len(), 1, "{q}");
+        let shape: String = got[0]
+            .split(|c: char| c == '_')
+            .enumerate()
+            .map(|(i, part)| {
+                if i == 0 {
+                    part.to_string()
+                } else {
+                    format!(
+                        "_{}",
+                        part.trim_start_matches(|c: char| c.is_ascii_alphanumeric())
+                    )
+                }
+            })
+            .collect();
+        assert_eq!(shape, x, "{q}");
+    }
+}

@@ -167,22 +167,53 @@ impl Machine {
         seen.get_or_insert_with(FxHashSet::default).insert((x, y))
     }
 
+    /// Slot `n` of the clause being entered. The compiler numbers a
+    /// clause's slots below its `nvars`, and `enter_clause` makes the slots
+    /// at least that long before the head runs: the bounds are checked
+    /// once there, not at every access.
+    #[inline(always)]
+    pub(crate) fn slot(&self, n: u32) -> Cell {
+        debug_assert!((n as usize) < self.slots.len());
+        // SAFETY: see above.
+        unsafe { *self.slots.get_unchecked(n as usize) }
+    }
+
+    /// Set slot `n` (see [`Machine::slot`]).
+    #[inline(always)]
+    pub(crate) fn set_slot(&mut self, n: u32, v: Cell) {
+        debug_assert!((n as usize) < self.slots.len());
+        // SAFETY: see `slot`.
+        unsafe { *self.slots.get_unchecked_mut(n as usize) = v }
+    }
+
+    /// Argument register `a` of the clause being entered: `a` is below the
+    /// head's arity, and `enter_clause` checks once that the registers hold
+    /// that many.
+    #[inline(always)]
+    fn reg(&self, a: u32) -> Cell {
+        debug_assert!((a as usize) < self.areg.len());
+        // SAFETY: see above.
+        unsafe { *self.areg.get_unchecked(a as usize) }
+    }
+
     /// Run the compiled head of `cl` against the argument registers (see
-    /// [`HeadOp`]); the slots from `cl.reset_from` on are unset.
+    /// [`HeadOp`]); the slots from `cl.reset_from` on are unset. The caller
+    /// has made the slots `cl.nvars` long and checked that the registers
+    /// hold `cl.arity` cells.
     #[inline(always)]
     pub(crate) fn run_head(&mut self, cl: &Clause) -> bool {
         for op in cl.head_ops.iter() {
             let ok = match *op {
                 HeadOp::First(a, n) => {
-                    self.slots[n as usize] = self.areg[a as usize];
+                    self.set_slot(n, self.reg(a));
                     true
                 }
                 HeadOp::Val(a, n) => {
-                    let (s, h) = (self.slots[n as usize], self.areg[a as usize]);
+                    let (s, h) = (self.slot(n), self.reg(a));
                     self.unify(s, h)
                 }
                 HeadOp::Const(a, c) => {
-                    let h = self.heap.deref(self.areg[a as usize]);
+                    let h = self.heap.deref(self.reg(a));
                     match h {
                         Cell::Ref(x) => {
                             self.bind(x, c);
@@ -192,7 +223,7 @@ impl Machine {
                     }
                 }
                 HeadOp::List(a, s0, s1) => {
-                    let h = self.heap.deref(self.areg[a as usize]);
+                    let h = self.heap.deref(self.reg(a));
                     match h {
                         Cell::Lst(j) => self.sub_read(cl, s0, j) && self.sub_read(cl, s1, j + 1),
                         Cell::Ref(x) => {
@@ -212,7 +243,7 @@ impl Machine {
                         Cell::Fun(_, n) => n,
                         _ => 0,
                     };
-                    let h = self.heap.deref(self.areg[a as usize]);
+                    let h = self.heap.deref(self.reg(a));
                     match h {
                         Cell::Cmp(j) => {
                             if self.heap.cells[j as usize] != f {
@@ -243,7 +274,7 @@ impl Machine {
                     }
                 }
                 HeadOp::Tmpl(a, t) => {
-                    let h = self.areg[a as usize];
+                    let h = self.reg(a);
                     self.unify_head_general(cl, t, h)
                 }
             };
@@ -260,11 +291,11 @@ impl Machine {
     fn sub_read(&mut self, cl: &Clause, s: Sub, addr: u32) -> bool {
         match s {
             Sub::First(n) => {
-                self.slots[n as usize] = self.heap.cells[addr as usize];
+                self.set_slot(n, self.heap.cells[addr as usize]);
                 true
             }
             Sub::Val(n) => {
-                let v = self.slots[n as usize];
+                let v = self.slot(n);
                 self.unify(v, Cell::Ref(addr))
             }
             Sub::Const(c) => {
@@ -287,10 +318,10 @@ impl Machine {
     fn sub_write(&mut self, cl: &Clause, s: Sub, addr: u32) {
         let v = match s {
             Sub::First(n) => {
-                self.slots[n as usize] = Cell::Ref(addr);
+                self.set_slot(n, Cell::Ref(addr));
                 return;
             }
-            Sub::Val(n) => self.slots[n as usize],
+            Sub::Val(n) => self.slot(n),
             Sub::Const(c) => c,
             Sub::Tmpl(t) => self.build(cl, t, None),
         };
