@@ -554,7 +554,7 @@ fn compiled_heads_unify_as_clause_terms_do() {
         let got = answers(&mut m, q);
         assert_eq!(got.len(), 1, "{q}");
         let shape: String = got[0]
-            .split(|c: char| c == '_')
+            .split('_')
             .enumerate()
             .map(|(i, part)| {
                 if i == 0 {
