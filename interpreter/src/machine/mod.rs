@@ -36,7 +36,7 @@ pub mod unify;
 mod tests;
 
 use crate::term::{atoms, Atom, Cell, FlatTerm, Store};
-use compile::{Clause, Instr, Key, Put};
+use compile::{Clause, HeadOp, Instr, Key, Put, Sub};
 use database::{Database, NativeFn, Predicate};
 use error::{Culprit, PResult, PrologError};
 pub use heap::Heap;
@@ -868,31 +868,35 @@ impl Machine {
     /// told apart by another argument or inside a list (`name([world|S], S)`
     /// against `name([prolog|S], S)`), without its JIT indexes.
     fn head_may_match(&self, cl: &Clause) -> bool {
-        let shallow = |t: Cell, a: Cell| -> bool {
-            let a = self.heap.deref(a);
-            match (t, a) {
-                (Cell::Ref(_), _) | (_, Cell::Ref(_)) => true,
-                (Cell::Atom(x), Cell::Atom(y)) => x == y,
-                (Cell::Int(x), Cell::Int(y)) => x == y,
-                (Cell::Cmp(i), Cell::Cmp(j)) => cl.cells[i as usize] == self.heap.cells[j as usize],
-                (Cell::Lst(_), Cell::Lst(_)) => true,
-                (Cell::Atom(_) | Cell::Int(_) | Cell::Cmp(_) | Cell::Lst(_), _) => false,
-                _ => true,
-            }
-        };
-        for k in 0..cl.arity as usize {
-            let t = cl.cells[cl.head as usize + k];
-            let a = self.areg[k];
-            if !shallow(t, a) {
-                return false;
-            }
-            if let (Cell::Lst(i), Cell::Lst(j)) = (t, self.heap.deref(a)) {
-                if !shallow(cl.cells[i as usize], self.heap.cells[j as usize]) {
-                    return false;
-                }
-            }
+        if self.areg.len() < cl.arity as usize {
+            return true;
         }
-        true
+        let heap = &self.heap;
+        // A subterm against a dereferenced heap cell.
+        let sub = |s: Sub, h: Cell| match (s, h) {
+            (_, Cell::Ref(_)) | (Sub::First(_) | Sub::Val(_), _) => true,
+            (Sub::Const(c), h) => h == c,
+            (Sub::Tmpl(Cell::Cmp(i)), Cell::Cmp(j)) => {
+                cl.template_cell(i) == heap.cells[j as usize]
+            }
+            (Sub::Tmpl(Cell::Lst(_)), Cell::Lst(_)) => true,
+            (Sub::Tmpl(Cell::Cmp(_) | Cell::Lst(_)), _) => false,
+            _ => true,
+        };
+        cl.head_ops.iter().all(|op| match *op {
+            HeadOp::First(..) | HeadOp::Val(..) | HeadOp::Tmpl(..) => true,
+            HeadOp::Const(a, c) => sub(Sub::Const(c), heap.deref(self.reg(a))),
+            HeadOp::List(a, s0, _) => match heap.deref(self.reg(a)) {
+                Cell::Ref(_) => true,
+                Cell::Lst(j) => sub(s0, heap.deref(heap.cells[j as usize])),
+                _ => false,
+            },
+            HeadOp::Struct(a, f, _) => match heap.deref(self.reg(a)) {
+                Cell::Ref(_) => true,
+                Cell::Cmp(j) => heap.cells[j as usize] == f,
+                _ => false,
+            },
+        })
     }
 
     /// The clause list of `pred` as this engine last saw it, refreshed when

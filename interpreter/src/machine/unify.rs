@@ -190,7 +190,7 @@ impl Machine {
     /// head's arity, and `enter_clause` checks once that the registers hold
     /// that many.
     #[inline(always)]
-    fn reg(&self, a: u32) -> Cell {
+    pub(crate) fn reg(&self, a: u32) -> Cell {
         debug_assert!((a as usize) < self.areg.len());
         // SAFETY: see above.
         unsafe { *self.areg.get_unchecked(a as usize) }
