@@ -801,8 +801,12 @@ impl Machine {
                 return true;
             }
         }
+        // The frame's variables: the slots the head set (all of those
+        // below `reset_from`, some above), a new variable for the rest.
         let base = self.heap.len() as u32;
-        for n in 0..nv {
+        let set = (cl.reset_from as usize).min(nv);
+        self.heap.cells.extend_from_slice(&self.slots[..set]);
+        for n in set..nv {
             let s = self.slots[n];
             self.heap.cells.push(if is_unset(s) {
                 Cell::Ref(base + n as u32)
@@ -1172,11 +1176,18 @@ impl Machine {
                     let p: *const Predicate = p;
                     // SAFETY: predicates live as long as the database.
                     let p: &Predicate = unsafe { &*p };
+                    let n = p.arity as usize;
                     self.areg.clear();
-                    for k in 0..p.arity {
-                        let t = cl.template_cell(base + k);
+                    self.areg.reserve(n);
+                    for k in 0..n {
+                        let t = cl.template_cell(base + k as u32);
                         let v = self.build_arg(cl, t, Some(vars));
-                        self.areg.push(v);
+                        // SAFETY: room for `n` cells was reserved above and
+                        // building an argument never touches the registers.
+                        unsafe {
+                            self.areg.as_mut_ptr().add(k).write(v);
+                            self.areg.set_len(k + 1);
+                        }
                     }
                     let next = if pc + 1 == cl.body.len() {
                         parent
