@@ -826,43 +826,70 @@ impl Machine {
 
     /// Call a user predicate with the argument registers. `Ok(false)` on
     /// immediate failure.
-    fn call_user(&mut self, pred: &Predicate, cont: Cont) -> PResult<bool> {
-        let clauses = self.clause_snapshot(pred);
-        // SAFETY: the snapshot is kept alive by `self.pcache` until the next
-        // `clause_snapshot` call, and nothing below calls it (a chain rule
-        // leaves its goal pending for the run loop).
-        let clauses: &database::ClauseList = unsafe { &*clauses };
-        let kw = self.call_word();
-        let gen = database::GENERATION.load(Ordering::Acquire);
-        let Some(i) = clauses.find_word(kw, || self.call_key(), 0, |c| c.alive_at(gen)) else {
-            if clauses.is_empty() && !pred.defined.load(Ordering::Relaxed) && !pred.is_dynamic() {
-                return self.unknown_procedure(pred);
-            }
-            return Ok(false);
-        };
-        let later = clauses.find_word(
-            kw,
-            || self.call_key(),
-            i + 1,
-            |c| c.alive_at(gen) && self.head_may_match(c),
-        );
-        let cut_b = self.cps.len() as u32;
-        if let Some(j) = later {
-            let snapshot = self.pcache[pred.id as usize]
-                .1
-                .clone()
-                .unwrap_or_else(|| pred.clauses.load_full());
-            self.push_cp(
-                CpKind::Clauses {
-                    clauses: snapshot,
-                    next: j as u32,
-                    gen,
-                },
-                cont,
-                pred.arity as usize,
+    fn call_user(&mut self, mut pred: &Predicate, mut cont: Cont) -> PResult<bool> {
+        loop {
+            let clauses = self.clause_snapshot(pred);
+            // SAFETY: the snapshot is kept alive by `self.pcache` until the next
+            // `clause_snapshot` call, and nothing below calls it before the
+            // clause is entered (a chain rule leaves its goal pending; the next
+            // round of this loop takes a new snapshot once this one's clause is
+            // no longer needed).
+            let clauses: &database::ClauseList = unsafe { &*clauses };
+            let kw = self.call_word();
+            let gen = database::GENERATION.load(Ordering::Acquire);
+            let Some(i) = clauses.find_word(kw, || self.call_key(), 0, |c| c.alive_at(gen)) else {
+                if clauses.is_empty() && !pred.defined.load(Ordering::Relaxed) && !pred.is_dynamic()
+                {
+                    return self.unknown_procedure(pred);
+                }
+                return Ok(false);
+            };
+            let later = clauses.find_word(
+                kw,
+                || self.call_key(),
+                i + 1,
+                |c| c.alive_at(gen) && self.head_may_match(c),
             );
+            let cut_b = self.cps.len() as u32;
+            if let Some(j) = later {
+                let snapshot = self.pcache[pred.id as usize]
+                    .1
+                    .clone()
+                    .unwrap_or_else(|| pred.clauses.load_full());
+                self.push_cp(
+                    CpKind::Clauses {
+                        clauses: snapshot,
+                        next: j as u32,
+                        gen,
+                    },
+                    cont,
+                    pred.arity as usize,
+                );
+            }
+            if !self.enter_clause(&clauses[i], cont, cut_b) {
+                return Ok(false);
+            }
+            // A chain rule left its goal pending. A user predicate is called
+            // here, as the run loop would call it, without the way back up
+            // through it: the loop of a recursion like `app/3` stays in this
+            // function. A native, or a poll that is due, goes back to the loop.
+            let Some(p) = self.pending else {
+                return Ok(true);
+            };
+            // SAFETY: predicates live as long as the database.
+            let p: &Predicate = unsafe { &*p };
+            if p.native.get().is_some() || self.polls.wrapping_add(1) & 0xfff == 0 {
+                return Ok(true);
+            }
+            self.pending = None;
+            self.polls = self.polls.wrapping_add(1);
+            self.inferences += 1;
+            if self.inferences > self.stop_at && !limit_exempt(p.name) {
+                return Err(self.limit_exceeded());
+            }
+            pred = p;
+            cont = self.next;
         }
-        Ok(self.enter_clause(&clauses[i], cont, cut_b))
     }
 
     /// Could the head of `cl` match the call in the argument registers? A
