@@ -1,16 +1,18 @@
 //! The arithmetic predicates (ISO 8.6, 8.7): `is/2` and the comparisons,
 //! over the evaluator in `arith.rs`.
 //!
-//! The common cases of a benchmark's inner loop, `N1 is N - 1` and `N > 0`,
-//! take a fast path: a binary `+ - *` or a comparison of two small integers
-//! is computed with checked `i64` arithmetic without building a `Num`;
-//! everything else (and any overflow) goes to the full evaluator.
+//! The common cases of a benchmark's inner loop, `N1 is N - 1`, `N > 0`,
+//! `C is X mod 10`, `(H * 31 + 4) mod P`, take a fast path: small integer
+//! expressions of the integer operators, a few levels deep, are computed
+//! with checked `i64` arithmetic without building a `Num`; everything else
+//! (and any overflow) goes to the full evaluator.
 
 use super::arith::{self, ArithCtx, CmpOp, Rng};
 use crate::machine::database::{Builtin, NativeFn::Det};
 use crate::machine::error::PResult;
 use crate::machine::Machine;
-use crate::term::{Cell, Store};
+use crate::term::{atoms, Atom, Cell, Store};
+use std::sync::OnceLock;
 
 /// The engine's evaluation context (random generator, scratch stacks).
 fn ctx(m: &mut Machine) -> &mut ArithCtx {
@@ -32,31 +34,131 @@ fn give_back(m: &mut Machine, mut c: ArithCtx) {
     *ctx(m) = c;
 }
 
-/// An integer operand for the fast path.
+/// The integer operators of the fast path, interned once per process.
+struct FastOps {
+    int_div: Atom,
+    modulo: Atom,
+    rem: Atom,
+    shr: Atom,
+    shl: Atom,
+    and: Atom,
+    or: Atom,
+    min: Atom,
+    max: Atom,
+    abs: Atom,
+}
+
+fn fast_ops() -> &'static FastOps {
+    static OPS: OnceLock<FastOps> = OnceLock::new();
+    OPS.get_or_init(|| FastOps {
+        int_div: Atom::new("//"),
+        modulo: Atom::new("mod"),
+        rem: Atom::new("rem"),
+        shr: Atom::new(">>"),
+        shl: Atom::new("<<"),
+        and: Atom::new("/\\"),
+        or: Atom::new("\\/"),
+        min: Atom::new("min"),
+        max: Atom::new("max"),
+        abs: Atom::new("abs"),
+    })
+}
+
+/// How deep the fast path looks into an expression: `(H * 31 + 4) mod P`
+/// is three levels. Deeper expressions, and every case the fast path does
+/// not know (floats, big integers, `/`, an overflow, a zero divisor, a
+/// shift out of range), go to the full evaluator, which also raises the
+/// errors.
+const FAST_DEPTH: u32 = 4;
+
+/// `t` evaluated with checked `i64` arithmetic when it is a small integer
+/// or an integer operator of the table above over such expressions, at
+/// most [`FAST_DEPTH`] deep; `None` for anything else. Each operator has
+/// its ISO meaning: `//` truncates toward zero (the default of the
+/// `integer_rounding_function` flag), `mod` takes the divisor's sign, `rem`
+/// the dividend's, `>>` is an arithmetic shift.
 #[inline]
-fn small(m: &Machine, c: Cell) -> Option<i64> {
+fn fast_eval(m: &Machine, t: Cell) -> Option<i64> {
+    operand(m, t, FAST_DEPTH)
+}
+
+/// An operand: a small integer at once, a compound through the fast path
+/// one level down.
+#[inline(always)]
+fn operand(m: &Machine, c: Cell, depth: u32) -> Option<i64> {
     match m.deref(c) {
         Cell::Int(i) => Some(i),
+        t @ Cell::Cmp(_) => fast_eval_at(m, t, depth),
         _ => None,
     }
 }
 
-/// `X op Y` over two small integers, when that is what `t` is.
-#[inline]
-fn fast_eval(m: &Machine, t: Cell) -> Option<i64> {
+fn fast_eval_at(m: &Machine, t: Cell, depth: u32) -> Option<i64> {
     let t = m.deref(t);
     match t {
         Cell::Int(i) => Some(i),
-        Cell::Cmp(a) => {
-            let Cell::Fun(f, 2) = m.heap.cell(a) else {
-                return None;
-            };
-            let x = small(m, m.heap.cell(a + 1))?;
-            let y = small(m, m.heap.cell(a + 2))?;
-            match f.name().as_bytes() {
-                b"+" => x.checked_add(y),
-                b"-" => x.checked_sub(y),
-                b"*" => x.checked_mul(y),
+        Cell::Cmp(a) if depth > 0 => {
+            match m.heap.cell(a) {
+                Cell::Fun(f, 2) => {
+                    let x = operand(m, m.heap.cell(a + 1), depth - 1)?;
+                    let y = operand(m, m.heap.cell(a + 2), depth - 1)?;
+                    // The three commonest first, by the engine's own atoms;
+                    // the table only for the rest.
+                    if f == atoms::PLUS {
+                        return x.checked_add(y);
+                    } else if f == atoms::MINUS {
+                        return x.checked_sub(y);
+                    } else if f == atoms::STAR {
+                        return x.checked_mul(y);
+                    }
+                    let ops = fast_ops();
+                    if f == ops.int_div {
+                        x.checked_div(y)
+                    } else if f == ops.modulo {
+                        let r = x.checked_rem(y)?;
+                        Some(if r != 0 && (r < 0) != (y < 0) {
+                            r + y
+                        } else {
+                            r
+                        })
+                    } else if f == ops.rem {
+                        x.checked_rem(y)
+                    } else if f == ops.shr {
+                        match y {
+                            0..=63 => Some(x >> y),
+                            64.. => Some(if x < 0 { -1 } else { 0 }),
+                            _ => None,
+                        }
+                    } else if f == ops.shl {
+                        match y {
+                            0..=62 => {
+                                let r = x << y;
+                                (r >> y == x).then_some(r)
+                            }
+                            _ => None,
+                        }
+                    } else if f == ops.and {
+                        Some(x & y)
+                    } else if f == ops.or {
+                        Some(x | y)
+                    } else if f == ops.min {
+                        Some(x.min(y))
+                    } else if f == ops.max {
+                        Some(x.max(y))
+                    } else {
+                        None
+                    }
+                }
+                Cell::Fun(f, 1) => {
+                    let x = operand(m, m.heap.cell(a + 1), depth - 1)?;
+                    if f == atoms::MINUS {
+                        x.checked_neg()
+                    } else if f == fast_ops().abs {
+                        x.checked_abs()
+                    } else {
+                        None
+                    }
+                }
                 _ => None,
             }
         }
@@ -154,3 +256,87 @@ pub const ARITH: &[Builtin] = &[
         true
     ),
 ];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::machine::database::Database;
+    use std::sync::Arc;
+
+    /// Every answer of the fast path is the full evaluator's, over random
+    /// integer expressions of every operator it knows (and some it does
+    /// not) on the operands where they differ: zero, one, the signs, the
+    /// shift bounds, the ends of `i64`.
+    #[test]
+    fn the_fast_path_answers_as_the_evaluator_does() {
+        let mut m = Machine::new(Arc::new(Database::new()));
+        let names = [
+            "+", "-", "*", "//", "mod", "rem", ">>", "<<", "/\\", "\\/", "min", "max", "/", "xor",
+        ];
+        let leaves = [
+            0,
+            1,
+            -1,
+            2,
+            -2,
+            7,
+            -7,
+            10,
+            62,
+            63,
+            64,
+            65,
+            -64,
+            1000000007,
+            i64::MAX,
+            i64::MIN,
+            i64::MIN + 1,
+        ];
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut next = move |n: usize| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed % n as u64) as usize
+        };
+        let (mut fast, mut total) = (0, 0);
+        for _ in 0..20_000 {
+            // An expression two or three levels deep, built bottom up.
+            let mut t = Cell::Int(leaves[next(leaves.len())]);
+            for _ in 0..1 + next(3) {
+                let other = Cell::Int(leaves[next(leaves.len())]);
+                t = match next(8) {
+                    0 => m.heap.compound(Atom::new("-"), &[t]),
+                    1 => m.heap.compound(Atom::new("abs"), &[t]),
+                    k => {
+                        let op = Atom::new(names[next(names.len())]);
+                        if k % 2 == 0 {
+                            m.heap.compound(op, &[t, other])
+                        } else {
+                            m.heap.compound(op, &[other, t])
+                        }
+                    }
+                };
+            }
+            total += 1;
+            let Some(v) = fast_eval(&m, t) else {
+                continue;
+            };
+            fast += 1;
+            let mut c = ArithCtx::default();
+            let full = arith::eval(&m.heap, t, &mut c).map(|n| arith::num_to_cell(&mut m.heap, n));
+            match full {
+                Ok(Cell::Int(w)) => {
+                    assert_eq!(v, w, "{:?}", crate::machine::copy::flat_of(&m.heap, t))
+                }
+                other => panic!(
+                    "fast path {v}, evaluator {:?} for {:?}",
+                    other.is_ok(),
+                    crate::machine::copy::flat_of(&m.heap, t)
+                ),
+            }
+        }
+        // Not vacuous: most expressions take the fast path, some do not.
+        assert!(fast > total / 3 && fast < total, "{fast} of {total}");
+    }
+}
