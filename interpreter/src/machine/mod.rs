@@ -662,6 +662,17 @@ impl Machine {
                         pc: *pc,
                     };
                     self.pop_cp();
+                    // Taking the other branch of a disjunction is an
+                    // inference, as a retry of a clause is: a program that
+                    // only backtracks through inline control constructs
+                    // (forty `( true ; true )` in one body: 2^40 answers
+                    // between two calls) runs out of a limit too. SWI-Prolog
+                    // 9 counts no inference there and runs such a body to
+                    // its end.
+                    self.inferences += 1;
+                    if self.inferences > self.stop_at {
+                        return Err(self.limit_exceeded());
+                    }
                     return Ok(true);
                 }
                 CpKind::Clauses { clauses, next, gen } => {

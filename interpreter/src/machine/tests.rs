@@ -570,3 +570,26 @@ fn compiled_heads_unify_as_clause_terms_do() {
         assert_eq!(shape, x, "{q}");
     }
 }
+
+/// Backtracking into the other branch of a disjunction is an inference:
+/// a body that makes no call between its 2^40 answers still runs out of
+/// an inference limit (it ran for hours before), and the count is real.
+#[test]
+fn backtracking_through_disjunctions_counts_inferences() {
+    let body = vec!["( true ; true )"; 40].join(", ");
+    let mut m = machine(&format!(
+        "q :- {body}, fail.\nr :- ( fail ; fail ; true ).\n"
+    ));
+    assert_eq!(
+        answers(&mut m, "call_with_inference_limit(q, 100000, X)"),
+        vec!["inference_limit_exceeded"]
+    );
+    // r: the call, then two retries of its disjunction's alternatives.
+    assert_eq!(
+        answers(
+            &mut m,
+            "statistics(inferences, A), r, statistics(inferences, B), X is B - A"
+        ),
+        vec!["4"]
+    );
+}
