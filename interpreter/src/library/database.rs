@@ -355,6 +355,13 @@ fn arity_of(m: &Machine, c: Cell) -> PResult<u32> {
 
 /// `asserta/1`, `assertz/1`: ISO 8.9.1, 8.9.2.
 fn assert_clause(m: &mut Machine, t: Cell, front: bool) -> PResult<bool> {
+    // A cyclic clause has no finite compiled form: its compilation (and
+    // the walk of its body) would not end. SWI-Prolog: "Cannot represent
+    // due to `cyclic_term`". Found by the `run_program` fuzz target
+    // (`term_variables(X, X), assertz(d(X))` took all memory).
+    if !crate::library::type_check::is_acyclic(&m.heap, t) {
+        return Err(PrologError::representation_err("cyclic_term"));
+    }
     let (head, body) = split_clause(m, t);
     let (name, arity) = callable_key(m, head)?;
     check_body(m, body)?;
