@@ -77,6 +77,8 @@ fn unify_with(
     let mut stack: Vec<(Cell, Cell)> = pairs.iter().rev().copied().collect();
     let mut seen: Option<FxHashSet<(u32, u32)>> = None;
     let mut visited = 0usize;
+    // Brent's mark (see `Visited`): a pair met again starts the set at once.
+    let mut mark: Option<(u32, u32)> = None;
     while let Some((a, b)) = stack.pop() {
         let a = m.deref(a);
         let b = m.deref(b);
@@ -108,7 +110,13 @@ fn unify_with(
                     return false;
                 }
                 visited += 1;
-                if visited >= VISIT_BUDGET
+                if seen.is_none() && mark == Some((x, y)) {
+                    seen = Some(FxHashSet::default());
+                }
+                if visited.is_power_of_two() {
+                    mark = Some((x, y));
+                }
+                if (visited >= VISIT_BUDGET || seen.is_some())
                     && !seen.get_or_insert_with(FxHashSet::default).insert((x, y))
                 {
                     continue;
@@ -497,6 +505,9 @@ pub fn copy_term_cell(h: &mut Heap, t: Cell) -> Cell {
     let mut vars: FxHashMap<u32, Cell> = FxHashMap::default();
     let mut memo: Option<FxHashMap<u32, Cell>> = None;
     let mut count = 0usize;
+    // Brent's mark (see `Visited`): a compound met again at the mark starts
+    // the memo at once, so a small cyclic term is not unrolled 2^20 times.
+    let mut mark: Option<u32> = None;
     let mut work: Vec<(u32, Cell)> = Vec::new();
     // The root goes into a scratch cell that is dropped afterwards when the
     // term is atomic or a variable (no garbage for the common small case).
@@ -515,6 +526,9 @@ pub fn copy_term_cell(h: &mut Heap, t: Cell) -> Cell {
                 }
             },
             Cell::Lst(a) | Cell::Cmp(a) => {
+                if memo.is_none() && mark == Some(a) {
+                    memo = Some(FxHashMap::default());
+                }
                 if let Some(&c) = memo.as_ref().and_then(|mm| mm.get(&a)) {
                     c
                 } else {
@@ -546,7 +560,10 @@ pub fn copy_term_cell(h: &mut Heap, t: Cell) -> Cell {
                         work.push((base + k, h.cell(first + k)));
                     }
                     count += 1;
-                    if count >= VISIT_BUDGET {
+                    if count.is_power_of_two() {
+                        mark = Some(a);
+                    }
+                    if count >= VISIT_BUDGET || memo.is_some() {
                         memo.get_or_insert_with(FxHashMap::default).insert(a, out);
                     }
                     out
@@ -1257,7 +1274,8 @@ mod tests {
     //! `setarg/3` and `nb_setarg/3` updates and between the answers of the
     //! nondeterministic natives, and everything must still be restored or
     //! kept as it should.
-    use crate::library::{load, register_all, terms::copy_term_cell};
+    use crate::library::terms::{collect_vars, copy_term_cell, unify_with};
+    use crate::library::{load, register_all};
     use crate::machine::database::{Builtin, Database, NativeFn::Det};
     use crate::machine::error::PResult;
     use crate::machine::{copy, Machine};
@@ -1375,7 +1393,27 @@ mod tests {
         let cyc = m.heap.compound(crate::term::Atom::new("f"), &[v]);
         let Cell::Ref(va) = v else { unreachable!() };
         m.heap.cells[va as usize] = cyc;
+        let before = m.heap.len();
         let cc = copy_term_cell(&mut m.heap, cyc);
         assert!(!crate::library::type_check::is_acyclic(&m.heap, cc));
+        // ... of a few cells: the copy starts remembering compounds as soon
+        // as it meets one again, instead of unrolling the cycle 2^20 times
+        // first (found by the run_program fuzz target).
+        assert!(
+            m.heap.len() - before < 20,
+            "{} cells",
+            m.heap.len() - before
+        );
+        // The variables of a small cyclic term, in one short walk.
+        let w = m.heap.new_var();
+        let v2 = m.heap.new_var();
+        let cyc2 = m.heap.compound(crate::term::Atom::new("f"), &[v2, w]);
+        let Cell::Ref(v2a) = v2 else { unreachable!() };
+        m.heap.cells[v2a as usize] = cyc2;
+        let Cell::Ref(wa) = w else { unreachable!() };
+        assert_eq!(collect_vars(&mut m.heap, cyc2), vec![wa]);
+        // Unifying two small cyclic terms ends at once, and they unify.
+        let cc2 = copy_term_cell(&mut m.heap, cyc);
+        assert!(unify_with(&mut m, &[(cc, cc2)], false, None));
     }
 }

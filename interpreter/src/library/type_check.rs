@@ -23,21 +23,35 @@ use rustc_hash::{FxHashMap, FxHashSet};
 /// terms never pay for a hash set, and cyclic ones still terminate).
 pub const VISIT_BUDGET: usize = 1 << 20;
 
-/// Remembers visited compounds once a walk has gone past [`VISIT_BUDGET`].
+/// Remembers visited compounds once a walk has gone past [`VISIT_BUDGET`],
+/// or sooner once it has met a compound a second time.
 #[derive(Default)]
 pub struct Visited {
     count: usize,
+    /// Brent's mark: the compound visited at the last power-of-two count.
+    mark: Option<u32>,
     seen: Option<FxHashSet<u32>>,
 }
 
 impl Visited {
     /// Should the walk expand the compound at `addr`? Always yes until the
-    /// budget is spent; afterwards only the first time it is seen.
+    /// budget is spent or the walk meets its mark again (a compound
+    /// visited twice: shared, or on a cycle); afterwards only the first
+    /// time it is seen. The mark, renewed at every power-of-two count,
+    /// finds a cycle within a few times its length (Brent), so a small
+    /// cyclic term costs a few visits, not the whole budget; a tree never
+    /// meets its mark.
     #[inline]
     pub fn first(&mut self, addr: u32) -> bool {
         self.count += 1;
-        if self.count < VISIT_BUDGET {
-            return true;
+        if self.seen.is_none() && self.count < VISIT_BUDGET {
+            if self.mark != Some(addr) {
+                if self.count.is_power_of_two() {
+                    self.mark = Some(addr);
+                }
+                return true;
+            }
+            self.seen = Some(FxHashSet::default());
         }
         self.seen
             .get_or_insert_with(FxHashSet::default)
@@ -499,7 +513,10 @@ fn matches_ground(h: &Heap, pat: Cell, g: Cell) -> bool {
     use crate::machine::unify::compare;
     let mut binds: FxHashMap<u32, Cell> = FxHashMap::default();
     let mut work = vec![(pat, g)];
-    let mut vis = Visited::default();
+    // Pairs of compounds, not `Visited`'s single compounds: a subterm the
+    // pattern shares may meet different parts of `g`.
+    let mut visited = 0usize;
+    let mut seen: Option<FxHashSet<(u32, u32)>> = None;
     while let Some((p, g)) = work.pop() {
         let p = h.deref(p);
         let g = h.deref(g);
@@ -521,7 +538,13 @@ fn matches_ground(h: &Heap, pat: Cell, g: Cell) -> bool {
                 if f1 != f2 || n1 != n2 {
                     return false;
                 }
-                if vis.first(a) {
+                let (Cell::Lst(b) | Cell::Cmp(b)) = g else {
+                    return false;
+                };
+                visited += 1;
+                if visited < VISIT_BUDGET
+                    || seen.get_or_insert_with(FxHashSet::default).insert((a, b))
+                {
                     for k in 0..n1 {
                         work.push((h.cell(a1 + k), h.cell(a2 + k)));
                     }
@@ -804,6 +827,55 @@ mod tests {
         assert_eq!(list_shape(&h, c), ListShape::Cyclic);
         assert!(!is_acyclic(&h, c));
         assert!(is_acyclic(&h, p));
+    }
+
+    /// `X = f(X, Y)` (or `f(X, a)` without a variable).
+    fn small_cycle(h: &mut Heap, second: Option<Cell>) -> Cell {
+        let x = h.new_var();
+        let y = second.unwrap_or_else(|| h.new_var());
+        let t = h.compound(Atom::new("f"), &[x, y]);
+        let Cell::Ref(xa) = x else { unreachable!() };
+        h.cells[xa as usize] = t;
+        t
+    }
+
+    #[test]
+    fn a_walk_meets_a_small_cycle_at_once() {
+        // Found by the run_program fuzz target: each walk of a two-cell
+        // cyclic term (ground/1, term_variables/2, ...) went round it 2^20
+        // times, about 30 ms, before it started remembering compounds.
+        let mut v = Visited::default();
+        assert!(v.first(7));
+        assert!(v.first(7), "met again: remembered, expanded this once");
+        assert!(!v.first(7));
+        assert_eq!(v.count, 3);
+        // A tree never meets its mark, so never pays for the set.
+        let mut t = Visited::default();
+        assert!((0..10_000).all(|a| t.first(a)));
+        assert!(t.seen.is_none());
+        let mut h = Heap::default();
+        let c = small_cycle(&mut h, None);
+        assert!(!is_ground(&h, c));
+        let g = small_cycle(&mut h, Some(Cell::Atom(Atom::new("a"))));
+        assert!(is_ground(&h, g));
+        assert!(!is_acyclic(&h, g));
+    }
+
+    #[test]
+    fn a_shared_pattern_subterm_meets_each_part() {
+        // matches_ground(f(P, P, P), G) with P = g(V): each P meets its
+        // own part of G (a set of pattern compounds alone would skip the
+        // third).
+        let mut h = Heap::default();
+        let v = h.new_var();
+        let p = h.compound(Atom::new("g"), &[v]);
+        let pat = h.compound(Atom::new("f"), &[p, p, p]);
+        let g1 = h.compound(Atom::new("g"), &[Cell::Int(1)]);
+        let g2 = h.compound(Atom::new("g"), &[Cell::Int(2)]);
+        let same = h.compound(Atom::new("f"), &[g1, g1, g1]);
+        let differ = h.compound(Atom::new("f"), &[g1, g1, g2]);
+        assert!(matches_ground(&h, pat, same));
+        assert!(!matches_ground(&h, pat, differ));
     }
 
     #[test]

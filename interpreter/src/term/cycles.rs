@@ -91,17 +91,28 @@ fn back_edge_targets<S: Store>(s: &S, t: Cell) -> Vec<Cell> {
 pub const PLAIN_WALK: usize = 1 << 20;
 
 /// Does a walk of `t` (shared subterms walked again) end within `budget`
-/// compounds? A cyclic term never does.
+/// compounds without meeting a compound twice in the way Brent's cycle
+/// finder looks (the compound of the last power-of-two step met again)? A
+/// cyclic term never ends, and meets its mark within a few times the
+/// cycle's length: a small cyclic term is handed to the exact search at
+/// once rather than after the whole budget. A tree never meets its mark;
+/// a term with shared subterms may, and then the exact search decides.
 fn finite_within<S: Store>(s: &S, t: Cell, mut budget: usize) -> bool {
     let mut stack = vec![t];
+    let mut steps = 0usize;
+    let mut mark: Option<Cell> = None;
     while let Some(c) = stack.pop() {
         let Some((_, n, first)) = s.functor_of(c) else {
             continue;
         };
-        if budget == 0 {
+        if budget == 0 || mark == Some(c) {
             return false;
         }
         budget -= 1;
+        steps += 1;
+        if steps.is_power_of_two() {
+            mark = Some(c);
+        }
         for i in 0..n {
             let a = s.deref(s.cell(first + i));
             if key(a).is_some() {
@@ -242,6 +253,29 @@ mod tests {
         // argument), then the root, which reads as the second variable.
         assert_eq!(points, vec![gy, fx]);
         assert_eq!(view.deref(x), cycle_var(1));
+    }
+
+    #[test]
+    fn the_plain_walk_hands_a_small_cycle_on_at_once() {
+        let mut h = Heap::default();
+        // X = f(X): the walk meets its mark on its second step (it went
+        // round 2^20 times before the exact search, about 30 ms).
+        let x = h.new_var();
+        let fx = h.compound(Atom::new("f"), &[x]);
+        bind(&mut h, x, fx);
+        assert!(!finite_within(&h, fx, 4));
+        assert_eq!(cycle_points(&h, fx), vec![fx]);
+        // A tree of 1,000 compounds is walked to its end: no false alarm.
+        let mut t = Cell::Int(0);
+        for i in 0..1000 {
+            t = h.compound(Atom::new("g"), &[Cell::Int(i), t]);
+        }
+        assert!(finite_within(&h, t, 1000));
+        assert!(!finite_within(&h, t, 999));
+        // A shared subterm may meet the mark; the exact search decides.
+        let s = h.compound(Atom::new("s"), &[Cell::Int(1)]);
+        let shared = h.compound(Atom::new("f"), &[s, s, s, s]);
+        assert!(cycle_points(&h, shared).is_empty());
     }
 
     #[test]
