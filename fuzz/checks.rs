@@ -249,7 +249,12 @@ const FUNCTORS: &[(&str, usize)] = &[
 ];
 
 /// Goals of the generated clause bodies: `#` is replaced by a term, `&` by
-/// a goal (at most a few levels deep), `?` by a variable.
+/// a goal (at most a few levels deep), `?` by a variable. `tab/1`'s count
+/// goes through `min(_, 1000)` (which `tab/1` evaluates itself, so a
+/// non-integer, an unbound or a negative count still reaches it): a count
+/// such as 9223372036854775807 writes 2^26 spaces a call (`tab/1`'s
+/// bound), about 40 ms, and a recursive program calls it hundreds of times
+/// within the inference limit (one input took 94 s).
 const GOALS: &[&str] = &[
     "p(#)",
     "q(#, #)",
@@ -332,7 +337,7 @@ const GOALS: &[&str] = &[
     "ground(#)",
     "callable(#)",
     "is_list(#)",
-    "tab(#)",
+    "tab(min(#, 1000))",
     "succ_or_zero(#)",
     "p(#), p(?)",
     "atom_string(#, ?)",
@@ -347,7 +352,7 @@ const GOALS: &[&str] = &[
     "list_to_set(#, ?)",
     "subsumes_term(#, #)",
     "unify_with_occurs_check(?, #)",
-    "tab(?)",
+    "tab(min(?, 1000))",
 ];
 
 /// The goals without a goal inside (where the depth runs out).
@@ -464,13 +469,22 @@ pub fn program_text(data: &[u8]) -> String {
     text
 }
 
-/// The queries each generated program is asked, each under an inference
-/// limit.
+/// The inference limit each query runs under. It bounds the number of
+/// inferences, not the work: a program that enumerates longer and longer
+/// lists (`reverse(X, Y)`, `length(L, N)` with both unbound, each answer
+/// unified, sorted or copied whole) does work quadratic in the limit, and
+/// any recursive program runs to the limit in every query. At 5,000 such
+/// programs took 1.9 ms per input on average (86 % of it in `reverse/2` and
+/// `length/2` enumerations) against 0.17 ms at 1,000, for the same corpus.
+pub const INFERENCE_LIMIT: u64 = 1000;
+
+/// The queries each generated program is asked, each under the inference
+/// limit (`{L}` stands for it).
 const QUERIES: &[&str] = &[
-    "catch(call_with_inference_limit(main, 5000, _), _, true)",
-    "catch(call_with_inference_limit(findall(X-Y, q(X, Y), _), 5000, _), _, true)",
-    "catch(call_with_inference_limit((p(X), fail ; true), 5000, _), _, true)",
-    "catch(call_with_inference_limit((r, p(X), q(X, _)), 5000, _), _, true)",
+    "catch(call_with_inference_limit(main, {L}, _), _, true)",
+    "catch(call_with_inference_limit(findall(X-Y, q(X, Y), _), {L}, _), _, true)",
+    "catch(call_with_inference_limit((p(X), fail ; true), {L}, _), _, true)",
+    "catch(call_with_inference_limit((r, p(X), q(X, _)), {L}, _), _, true)",
 ];
 
 /// Consult the program the bytes make and ask it the queries, each under
@@ -486,10 +500,55 @@ pub fn run_program(data: &[u8]) {
 /// one is consulted.
 const PROGRAM_PREDICATES: &[(&str, u32)] = &[("p", 1), ("q", 2), ("r", 0), ("main", 0), ("d", 1)];
 
+/// The fuzz engine: one per thread, made (and its prelude loaded) once,
+/// with its queries read once.
+struct Fuzz {
+    m: Machine,
+    /// The text and term of each of `QUERIES`.
+    queries: Vec<(String, FlatTerm)>,
+    /// `nb_setval(k, [])`, asked before each program.
+    clear_k: FlatTerm,
+}
+
 thread_local! {
-    /// One engine per thread, made (and its prelude loaded) once: a fresh
-    /// one per input would spend nearly all the time loading the prelude.
-    static ENGINE: std::cell::RefCell<Option<Machine>> = const { std::cell::RefCell::new(None) };
+    /// One engine per thread: a fresh one per input would spend nearly all
+    /// the time loading the prelude.
+    static ENGINE: std::cell::RefCell<Option<Fuzz>> = const { std::cell::RefCell::new(None) };
+}
+
+/// A new fuzz engine: the prelude loaded, the 64 MB stack limit set, and
+/// `user_output` discarding what is written to it (the writing and the
+/// stream's counts still done; only the bytes are dropped), so that a
+/// program that writes a megabyte (`tab(1114112)`, perhaps a thousand times
+/// on backtracking) costs no system calls and floods no terminal.
+fn new_engine() -> Fuzz {
+    let db = Arc::new(Database::new());
+    library::register_all(&db);
+    let mut m = Machine::new(db);
+    library::load::load_prelude(&mut m).expect("the prelude loads");
+    let stack = read_query(&mut m, "set_prolog_flag(stack_limit, 67108864)");
+    let _ = ask(&mut m, &stack);
+    if let Some(Some(s)) = m
+        .ext::<library::streams::Streams>()
+        .table
+        .get_mut(library::streams::USER_OUTPUT)
+    {
+        s.sink = Some(library::streams::Sink::Null);
+    }
+    let queries = QUERIES
+        .iter()
+        .map(|q| {
+            let q = q.replace("{L}", &INFERENCE_LIMIT.to_string());
+            let t = read_query(&mut m, &q);
+            (q, t)
+        })
+        .collect();
+    let clear_k = read_query(&mut m, "nb_setval(k, [])");
+    Fuzz {
+        m,
+        queries,
+        clear_k,
+    }
 }
 
 /// Consult `text` and ask it the queries (see `run_program`), in this
@@ -498,41 +557,40 @@ thread_local! {
 pub fn run_text(text: &str) {
     ENGINE.with(|e| {
         let mut slot = e.borrow_mut();
-        let m = slot.get_or_insert_with(|| {
-            let db = Arc::new(Database::new());
-            library::register_all(&db);
-            let mut m = Machine::new(db);
-            library::load::load_prelude(&mut m).expect("the prelude loads");
-            let _ = ask(&mut m, "set_prolog_flag(stack_limit, 67108864)");
-            m
-        });
+        let f = slot.get_or_insert_with(new_engine);
+        let m = &mut f.m;
         for (name, arity) in PROGRAM_PREDICATES {
             m.db.pred(Atom::new(name), *arity).clear();
         }
-        let _ = ask(m, "nb_setval(k, [])");
+        let _ = ask(m, &f.clear_k);
         if library::load::load_text(m, text, "fuzz").is_err() {
             // `halt/0` in a directive: nothing more to run.
             return;
         }
-        for q in QUERIES {
-            let limit = ask(m, q);
+        for (q, t) in &f.queries {
+            let limit = ask(m, t);
             assert_eq!(limit, u64::MAX, "a limit left in force by {q} in {text}");
         }
     });
 }
 
-/// Run `q` to its first answer and end the query; an error is an outcome,
-/// not a failure of the check. The inference limit in force after the
-/// first answer (or failure, or error) comes back.
-fn ask(m: &mut Machine, q: &str) -> u64 {
+/// The term of the query `q`, read under the engine's operators and flags.
+fn read_query(m: &mut Machine, q: &str) -> FlatTerm {
     let ops = m.db.ops.read().unwrap_or_else(|e| e.into_inner()).clone();
     let flags = m.db.read_flags();
     let src = format!("{q} .");
     let Ok(Some(rt)) = Reader::new(&src).next_term(&ops, &flags) else {
         panic!("the query {q:?} does not read");
     };
+    rt.term
+}
+
+/// Run `q` to its first answer and end the query; an error is an outcome,
+/// not a failure of the check. The inference limit in force after the
+/// first answer (or failure, or error) comes back.
+fn ask(m: &mut Machine, q: &FlatTerm) -> u64 {
     let mut vars = Vec::new();
-    let g = copy::materialize(&mut m.heap, &rt.term, &mut vars);
+    let g = copy::materialize(&mut m.heap, q, &mut vars);
     let _ = m.start_query(g);
     let limit = m.inference_limit();
     m.end_query();
