@@ -478,6 +478,18 @@ pub fn program_text(data: &[u8]) -> String {
 /// `length/2` enumerations) against 0.17 ms at 1,000, for the same corpus.
 pub const INFERENCE_LIMIT: u64 = 1000;
 
+/// The wall-clock time a query may run, a backstop behind the inference
+/// limit: that limit counts calls, and backtracking into the inline control
+/// constructs makes none, so a recursive clause such as
+/// `p(_) :- (true ; p(a)), ((true ; true) ; (true ; true)).` has
+/// exponentially many answers between two calls of `p/1` and
+/// `(p(X), fail ; true)` runs for ever under any inference limit (as in
+/// SWI-Prolog; found by the target, which hung on it). Past the deadline the
+/// next call or retry throws `time_limit_exceeded`, which goes through
+/// `call_with_inference_limit/3`'s handler like any other ball (so the
+/// limit must still be put back) and is caught by the query's `catch/3`.
+pub const QUERY_DEADLINE: std::time::Duration = std::time::Duration::from_millis(100);
+
 /// The queries each generated program is asked, each under the inference
 /// limit (`{L}` stands for it).
 const QUERIES: &[&str] = &[
@@ -527,7 +539,7 @@ fn new_engine() -> Fuzz {
     let mut m = Machine::new(db);
     library::load::load_prelude(&mut m).expect("the prelude loads");
     let stack = read_query(&mut m, "set_prolog_flag(stack_limit, 67108864)");
-    let _ = ask(&mut m, &stack);
+    let _ = ask(&mut m, &stack, None);
     if let Some(Some(s)) = m
         .ext::<library::streams::Streams>()
         .table
@@ -562,13 +574,13 @@ pub fn run_text(text: &str) {
         for (name, arity) in PROGRAM_PREDICATES {
             m.db.pred(Atom::new(name), *arity).clear();
         }
-        let _ = ask(m, &f.clear_k);
+        let _ = ask(m, &f.clear_k, None);
         if library::load::load_text(m, text, "fuzz").is_err() {
             // `halt/0` in a directive: nothing more to run.
             return;
         }
         for (q, t) in &f.queries {
-            let limit = ask(m, t);
+            let limit = ask(m, t, Some(QUERY_DEADLINE));
             assert_eq!(limit, u64::MAX, "a limit left in force by {q} in {text}");
         }
     });
@@ -585,12 +597,14 @@ fn read_query(m: &mut Machine, q: &str) -> FlatTerm {
     rt.term
 }
 
-/// Run `q` to its first answer and end the query; an error is an outcome,
-/// not a failure of the check. The inference limit in force after the
-/// first answer (or failure, or error) comes back.
-fn ask(m: &mut Machine, q: &FlatTerm) -> u64 {
+/// Run `q` to its first answer (within `deadline`, if given) and end the
+/// query; an error is an outcome, not a failure of the check. The
+/// inference limit in force after the first answer (or failure, or error)
+/// comes back; `reset` lifts the deadline.
+fn ask(m: &mut Machine, q: &FlatTerm, deadline: Option<std::time::Duration>) -> u64 {
     let mut vars = Vec::new();
     let g = copy::materialize(&mut m.heap, q, &mut vars);
+    m.set_deadline(deadline.map(|d| std::time::Instant::now() + d));
     let _ = m.start_query(g);
     let limit = m.inference_limit();
     m.end_query();

@@ -180,3 +180,24 @@ fn writeq_reads_back_generated_programs() {
 fn random_programs_run_under_an_inference_limit() {
     check_all(4, 2000, |g| g.bytes(300), checks::run_program);
 }
+
+#[test]
+fn exponential_backtracking_between_calls_ends() {
+    // Found by the run_program target, which hung on it: the inference
+    // limit counts calls, and the nested disjunctions give exponentially
+    // many answers between two calls of p/1; the query deadline ends it.
+    count_panics();
+    let start = std::time::Instant::now();
+    checks::run_text(
+        ":- dynamic(d/1).\n\
+         p(Z) :-\n\
+         (findall(0'a, nb_getval(k, W), X) ; ((true ; true) ; p(\u{e9}))),\n\
+         (((true ; true) ; (true ; true)) ; ((true ; fail) ; (fail ; fail))).\n\
+         main :-\n\
+         term_to_atom(mod(mod(2, 2), atan2(2, abc)), Y),\n\
+         p(0),\n\
+         p(0).\n",
+    );
+    assert!(start.elapsed() < std::time::Duration::from_secs(20));
+    assert_eq!(PANICS.load(Ordering::SeqCst), 0, "a panic (see above)");
+}
