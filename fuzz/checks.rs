@@ -483,8 +483,10 @@ pub const INFERENCE_LIMIT: u64 = 1000;
 /// constructs makes none, so a recursive clause such as
 /// `p(_) :- (true ; p(a)), ((true ; true) ; (true ; true)).` has
 /// exponentially many answers between two calls of `p/1` and
-/// `(p(X), fail ; true)` runs for ever under any inference limit (as in
-/// SWI-Prolog; found by the target, which hung on it). Past the deadline the
+/// `(p(X), fail ; true)` runs for ever under any inference limit (found by
+/// the target, which hung on it; SWI-Prolog stops the same query at once
+/// with `inference_limit_exceeded`, so the engine counts less than SWI
+/// does: an engine matter, `machine/`). Past the deadline the
 /// next call or retry throws `time_limit_exceeded`, which goes through
 /// `call_with_inference_limit/3`'s handler like any other ball (so the
 /// limit must still be put back) and is caught by the query's `catch/3`.
