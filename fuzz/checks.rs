@@ -479,17 +479,18 @@ pub fn program_text(data: &[u8]) -> String {
 pub const INFERENCE_LIMIT: u64 = 1000;
 
 /// The wall-clock time a query may run, a backstop behind the inference
-/// limit: that limit counts calls, and backtracking into the inline control
-/// constructs makes none, so a recursive clause such as
-/// `p(_) :- (true ; p(a)), ((true ; true) ; (true ; true)).` has
-/// exponentially many answers between two calls of `p/1` and
-/// `(p(X), fail ; true)` runs for ever under any inference limit (found by
-/// the target, which hung on it; SWI-Prolog stops the same query at once
-/// with `inference_limit_exceeded`, so the engine counts less than SWI
-/// does: an engine matter, `machine/`). Past the deadline the
-/// next call or retry throws `time_limit_exceeded`, which goes through
-/// `call_with_inference_limit/3`'s handler like any other ball (so the
-/// limit must still be put back) and is caught by the query's `catch/3`.
+/// limit for work that makes few inferences (a native over big data, such
+/// as writing a long list). It was added when the limit counted only calls
+/// and a recursive clause such as
+/// `p(_) :- (true ; p(a)), ((true ; true) ; (true ; true)).` ran for ever
+/// under `(p(X), fail ; true)`, backtracking through inline control
+/// constructs between two calls (found by this target). The engine now
+/// counts taking a disjunction's other branch as an inference, and that
+/// program stops at its limit (the seeded test `fuzz_seeded` runs it).
+/// Past the deadline the next call or retry throws `time_limit_exceeded`,
+/// which goes through `call_with_inference_limit/3`'s handler like any
+/// other ball (so the limit must still be put back) and is caught by the
+/// query's `catch/3`.
 pub const QUERY_DEADLINE: std::time::Duration = std::time::Duration::from_millis(100);
 
 /// The queries each generated program is asked, each under the inference

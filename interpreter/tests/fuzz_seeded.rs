@@ -183,9 +183,11 @@ fn random_programs_run_under_an_inference_limit() {
 
 #[test]
 fn exponential_backtracking_between_calls_ends() {
-    // Found by the run_program target, which hung on it: the inference
-    // limit counts calls, and the nested disjunctions give exponentially
-    // many answers between two calls of p/1; the query deadline ends it.
+    // Found by the run_program target, which hung on it: the nested
+    // disjunctions give exponentially many answers between two calls of
+    // p/1. The inference limit now counts each disjunction retry and ends
+    // it (machine/tests.rs, backtracking_through_disjunctions_counts_
+    // inferences); the target's query deadline is the backstop.
     count_panics();
     let start = std::time::Instant::now();
     checks::run_text(
