@@ -66,13 +66,18 @@ fn an_interrupted_picture_throws_aborted_and_writes_nothing() {
 #[test]
 fn an_interrupted_enumeration_of_what_is_seen_throws_aborted() {
     let mut m = kitchen();
-    // A million pixels: one full render is quick, every body's solo render
-    // after it adds up.
+    // Four million pixels: one full render is quick, every body's solo
+    // render after it adds up (about 0.6 s here in all, against the
+    // interrupt's 0.2 s; at a million pixels the whole enumeration took
+    // 0.18 s once the seeing questions got faster).
     common::assert_holds(
         &mut m,
-        "set_physics_flag(camera, camera(1024, 1024, 0.8726646259971648, 0.1, 10))",
+        "set_physics_flag(camera, camera(2048, 2048, 0.8726646259971648, 0.1, 10))",
     );
-    let r = interrupted(&mut m, "visibility(pr2, O, F)");
+    // Every answer, not the first: one body's answer can come within the
+    // 200 ms before the interrupt (it did once the seeing questions got
+    // faster), the whole enumeration does not.
+    let r = interrupted(&mut m, "forall(visibility(pr2, _, _), true)");
     assert!(is_abort(&r), "{r:?}");
     assert!(!m.interrupt.load(Ordering::Relaxed));
 }
