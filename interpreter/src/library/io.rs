@@ -391,8 +391,24 @@ fn set_past(m: &mut Machine, i: usize) {
 }
 
 /// Write text to stream `i`; standard output is flushed before standard
-/// error is written so that merged transcripts keep their order.
-pub fn emit(m: &mut Machine, i: usize, text: &str) {
+/// error is written so that merged transcripts keep their order. A memory
+/// stream's text (`with_output_to/2`, `format/3` to an atom or a string)
+/// is memory the program holds, so it counts against the `stack_limit`
+/// flag: text that would not fit in what is left of it is
+/// `resource_error(memory)`, and is not written. (A program that writes a
+/// term into a string and recurses on the string doubles it each level; it
+/// used to end with the process killed for memory.)
+pub fn emit(m: &mut Machine, i: usize, text: &str) -> PResult<()> {
+    let held = st(m).get(i).and_then(|x| match &x.sink {
+        Some(Sink::Memory(t)) => Some(t.len()),
+        _ => None,
+    });
+    if let Some(held) = held {
+        let room = m.stack_limit().saturating_sub(m.stack_used());
+        if (held + text.len()) as u64 > room {
+            return Err(PrologError::Resource(Atom::new("memory")));
+        }
+    }
     let s = st(m);
     if s.get(i).is_some_and(|x| x.is_stderr()) {
         if let Some(o) = s.get_mut(USER_OUTPUT) {
@@ -402,6 +418,7 @@ pub fn emit(m: &mut Machine, i: usize, text: &str) {
     if let Some(x) = s.get_mut(i) {
         x.write_str(text);
     }
+    Ok(())
 }
 
 // ------------------------------------------------------ open and close
@@ -1029,7 +1046,7 @@ fn put_impl(m: &mut Machine, s: Option<Cell>, x: Cell, unit: Unit) -> PResult<bo
     match text {
         Some(c) => {
             let mut b = [0u8; 4];
-            emit(m, i, c.encode_utf8(&mut b));
+            emit(m, i, c.encode_utf8(&mut b))?;
         }
         None => {
             if let (Cell::Int(n), Some(s)) = (x, st(m).get_mut(i)) {
@@ -1054,13 +1071,13 @@ stream_forms! {
 
 fn nl0(m: &mut Machine, _a: &[Cell]) -> PResult<bool> {
     let i = output_stream(m, None, Unit::Char)?;
-    emit(m, i, "\n");
+    emit(m, i, "\n")?;
     Ok(true)
 }
 
 fn nl1(m: &mut Machine, a: &[Cell]) -> PResult<bool> {
     let i = output_stream(m, Some(a[0]), Unit::Char)?;
-    emit(m, i, "\n");
+    emit(m, i, "\n")?;
     Ok(true)
 }
 
@@ -1076,7 +1093,7 @@ fn tab_impl(m: &mut Machine, s: Option<Cell>, n: Cell) -> PResult<bool> {
     };
     let i = output_stream(m, s, Unit::Char)?;
     if n > 0 {
-        emit(m, i, &" ".repeat(n.min(1 << 26) as usize));
+        emit(m, i, &" ".repeat(n.min(1 << 26) as usize))?;
     }
     Ok(true)
 }
@@ -1287,7 +1304,7 @@ fn write_impl(m: &mut Machine, s: Option<Cell>, t: Cell, o: WOpts) -> PResult<bo
         st(m).cur_out = prev;
         if r? {
             if o.nl {
-                emit(m, i, "\n");
+                emit(m, i, "\n")?;
             }
             return Ok(true);
         }
@@ -1309,7 +1326,7 @@ fn write_impl(m: &mut Machine, s: Option<Cell>, t: Cell, o: WOpts) -> PResult<bo
     } else if o.nl {
         text.push('\n');
     }
-    emit(m, i, &text);
+    emit(m, i, &text)?;
     Ok(true)
 }
 
@@ -1550,7 +1567,7 @@ fn read_impl(m: &mut Machine, s: Option<Cell>, t: Cell, opts: Cell) -> PResult<b
                         m,
                         crate::library::streams::USER_ERROR,
                         &format!("ERROR: {msg}\n"),
-                    );
+                    )?;
                 }
             },
         }
@@ -1885,7 +1902,7 @@ fn format_impl(m: &mut Machine, sink: Option<Cell>, f: Cell, args: Cell) -> PRes
         FmtSink::Stream(i) => {
             let column = st(m).get(i).map_or(0, |s| s.column);
             let (out, r) = run_format(m, &text, &mut items, &mut [], column);
-            emit(m, i, &out);
+            emit(m, i, &out)?;
             r?;
             Ok(true)
         }
@@ -1894,6 +1911,13 @@ fn format_impl(m: &mut Machine, sink: Option<Cell>, f: Cell, args: Cell) -> PRes
             keep.extend(t);
             let (out, r) = run_format(m, &text, &mut items, &mut keep, 0);
             r?;
+            // The text becomes an atom, a string or a list: memory the
+            // program holds, counted against the `stack_limit` flag as a
+            // memory stream's text is (see `emit`).
+            let room = m.stack_limit().saturating_sub(m.stack_used());
+            if out.len() as u64 > room {
+                return Err(PrologError::Resource(Atom::new("memory")));
+            }
             let (o, t) = (keep[0], keep.get(1).copied());
             Ok(unify_memory(m, kind, o, t, &out))
         }
@@ -2027,7 +2051,7 @@ fn print_message(m: &mut Machine, a: &[Cell]) -> PResult<bool> {
     }
     out.push_str(&text);
     out.push('\n');
-    emit(m, crate::library::streams::USER_ERROR, &out);
+    emit(m, crate::library::streams::USER_ERROR, &out)?;
     Ok(true)
 }
 
