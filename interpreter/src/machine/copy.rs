@@ -32,13 +32,25 @@ pub fn flat_of_with_vars<S: Store>(store: &S, t: Cell) -> (FlatTerm, Vec<Cell>) 
     // copied, so that a cyclic term (possible without the occurs check)
     // copies into a cyclic flat term instead of looping, and shared
     // subterms stay shared.
+    // A small cyclic term switches the memory on at once: as in Brent's
+    // cycle finder, the compound met at the last power-of-two step is a
+    // mark, and a walk that meets its mark again is going round a cycle (or
+    // through a shared subterm, where remembering costs only a little).
     let mut seen: Option<FxHashMap<u32, u32>> = None;
     let mut compounds = 0usize;
+    let mut mark = u32::MAX;
     while let Some((d, c)) = work.pop() {
         let c = store.deref(c);
         if let Cell::Lst(a) | Cell::Cmp(a) = c {
             compounds += 1;
-            if compounds > MEMO_BUDGET {
+            if seen.is_none() {
+                if a == mark {
+                    seen = Some(FxHashMap::default());
+                } else if compounds.is_power_of_two() {
+                    mark = a;
+                }
+            }
+            if seen.is_some() || compounds > MEMO_BUDGET {
                 let m = seen.get_or_insert_with(FxHashMap::default);
                 if let Some(&b) = m.get(&a) {
                     out.cells[d as usize] = match c {

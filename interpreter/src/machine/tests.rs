@@ -593,3 +593,42 @@ fn backtracking_through_disjunctions_counts_inferences() {
         vec!["4"]
     );
 }
+
+/// Copying a small cyclic term off the heap (`findall/3`, `nb_setval/2`,
+/// an exception ball) remembers where it has been within a few steps, as
+/// the term walks of term/cycles.rs do, instead of unrolling the cycle
+/// 2^20 times first: the copy of `X = f(X)` or `L = [a, b|L]` is a few
+/// cells, and materialized again it is the same cyclic term.
+#[test]
+fn copying_a_small_cyclic_term_stays_small() {
+    use crate::machine::heap::Heap;
+    use crate::term::Atom;
+    let mut h = Heap::default();
+    let x = h.new_var();
+    let f = h.compound(Atom::new("f"), &[x]);
+    let Cell::Ref(a) = x else { unreachable!() };
+    h.cells[a as usize] = f;
+    let flat = copy::flat_of(&h, f);
+    assert!(flat.cells.len() < 16, "{} cells", flat.cells.len());
+    let l = h.new_var();
+    let list = h.list_with_tail(&[Cell::Atom(Atom::new("a")), Cell::Atom(Atom::new("b"))], l);
+    let Cell::Ref(b) = l else { unreachable!() };
+    h.cells[b as usize] = list;
+    let flat_l = copy::flat_of(&h, list);
+    assert!(flat_l.cells.len() < 32, "{} cells", flat_l.cells.len());
+    let mut m = machine("");
+    assert_eq!(
+        answers(
+            &mut m,
+            "Z = f(Z), findall(Z, true, [Y]), ( Y = f(Y) -> X = yes ; X = no )"
+        ),
+        vec!["yes"]
+    );
+    assert_eq!(
+        answers(
+            &mut m,
+            "L = [a, b|L], nb_setval(k, L), nb_getval(k, M), M = [P, Q, R, S|_], X = P-Q-R-S"
+        ),
+        vec!["a-b-a-b"]
+    );
+}
