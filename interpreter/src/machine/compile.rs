@@ -204,8 +204,6 @@ pub enum Put {
 pub struct Clause {
     /// Template cells; see the module doc.
     pub cells: Vec<Cell>,
-    /// Index of the head's first argument cell in `cells`.
-    pub head: u32,
     /// Arity of the head.
     pub arity: u32,
     /// Number of variables, hidden control variables included.
@@ -582,7 +580,6 @@ impl<'a, S: Store> Compiler<'a, S> {
                 chain,
                 kw: key.word(),
                 cells: self.cells,
-                head,
                 arity,
                 nvars: self.nvars,
                 body: self.body,

@@ -467,27 +467,16 @@ impl Machine {
         }
     }
 
-    /// [`Machine::build`] with variables and constants inline: most call
+    /// A call's argument from a frame's clause: [`Machine::build`] with
+    /// variables (the frame's, at `vars`) and constants inline: most call
     /// arguments are one or the other, and the general builder's set-up
     /// (its work stack) cost more than the cell itself.
     #[inline(always)]
-    fn build_arg(&mut self, cl: &Clause, t: Cell, base: Option<u32>) -> Cell {
+    fn frame_arg(&mut self, cl: &Clause, t: Cell, vars: u32) -> Cell {
         match t {
-            Cell::Ref(n) => match base {
-                Some(b) => self.heap.deref(Cell::Ref(b + n)),
-                None => {
-                    let s = self.slots[n as usize];
-                    if is_unset(s) {
-                        let v = self.heap.new_var();
-                        self.slots[n as usize] = v;
-                        v
-                    } else {
-                        s
-                    }
-                }
-            },
+            Cell::Ref(n) => self.heap.deref(Cell::Ref(vars + n)),
             Cell::Atom(_) | Cell::Int(_) | Cell::Flt(_) => t,
-            _ => self.build(cl, t, base),
+            _ => self.build(cl, t, Some(vars)),
         }
     }
 
@@ -1219,7 +1208,7 @@ impl Machine {
                     self.areg.reserve(n);
                     for k in 0..n {
                         let t = cl.template_cell(base + k as u32);
-                        let v = self.build_arg(cl, t, Some(vars));
+                        let v = self.frame_arg(cl, t, vars);
                         // SAFETY: room for `n` cells was reserved above and
                         // building an argument never touches the registers.
                         unsafe {
