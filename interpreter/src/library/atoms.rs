@@ -295,24 +295,24 @@ fn fits(bytes: usize, room: u64) -> PResult<()> {
 }
 
 /// Text as a term of the given kind.
-fn out_cell(m: &mut Machine, s: &str, kind: Out) -> Cell {
-    match kind {
-        Out::Atom => Cell::Atom(Atom::new(s)),
+fn out_cell(m: &mut Machine, s: &str, kind: Out) -> PResult<Cell> {
+    Ok(match kind {
+        Out::Atom => Cell::Atom(m.new_atom(s)?),
         Out::Str => new_string(m, s),
-    }
+    })
 }
 
 /// Unify `target` with the text `s` made a term of `kind` when it is
 /// unbound; when it is bound, compare texts, as SWI-Prolog does for the
 /// output of `atom_string/2`, `upcase_atom/2`, `atomic_list_concat/2`...
 /// (`atom_string(abc, abc)` holds). A bound term that is no text fails.
-fn unify_text(m: &mut Machine, target: Cell, s: &str, kind: Out) -> bool {
+fn unify_text(m: &mut Machine, target: Cell, s: &str, kind: Out) -> PResult<bool> {
     let t = m.deref(target);
     if let Cell::Ref(_) = t {
-        let c = out_cell(m, s, kind);
-        return m.unify(t, c);
+        let c = out_cell(m, s, kind)?;
+        return Ok(m.unify(t, c));
     }
-    text_of(m, t).is_some_and(|x| x == s)
+    Ok(text_of(m, t).is_some_and(|x| x == s))
 }
 
 /// A non-negative integer argument (a length or position): unbound, a
@@ -578,7 +578,7 @@ fn text_list(m: &mut Machine, args: &[Cell], chars: bool, kind: Out) -> PResult<
         return Ok(m.unify(args[1], l));
     }
     let t = list_arg(m, args[1], chars)?;
-    let c = out_cell(m, &t, kind);
+    let c = out_cell(m, &t, kind)?;
     Ok(m.unify(a, c))
 }
 
@@ -671,7 +671,7 @@ fn concat3(m: &mut Machine, args: &[Cell], st: &mut State, how: Concat) -> PResu
             Concat::Text => Out::Atom,
         };
         text_room(m, ta.len() + tb.len())?;
-        let r = out_cell(m, &format!("{ta}{tb}"), kind);
+        let r = out_cell(m, &format!("{ta}{tb}"), kind)?;
         return Ok(m.unify(c, r));
     }
     if let Cell::Ref(_) = c {
@@ -693,7 +693,7 @@ fn concat3(m: &mut Machine, args: &[Cell], st: &mut State, how: Concat) -> PResu
     if let Some((rest, other)) = rest {
         return Ok(match rest {
             Some(rest) => {
-                let r = out_cell(m, rest, kind);
+                let r = out_cell(m, rest, kind)?;
                 m.unify(other, r)
             }
             None => false,
@@ -718,8 +718,8 @@ fn split_next(m: &mut Machine, args: &[Cell], mut s: SplitState, st: &mut State)
         return Ok(false);
     }
     let (pre, post) = s.text.split_at(at);
-    let x = out_cell(m, pre, s.kind);
-    let y = out_cell(m, post, s.kind);
+    let x = out_cell(m, pre, s.kind)?;
+    let y = out_cell(m, post, s.kind)?;
     if let Some(ch) = post.chars().next() {
         s.next = at + ch.len_utf8();
         *st = Some(Box::new(s));
@@ -847,7 +847,7 @@ fn sub5(m: &mut Machine, args: &[Cell], st: &mut State, kind: Out) -> PResult<bo
     }
     let subc = m.deref(args[4]);
     if let Cell::Ref(_) = subc {
-        let c = out_cell(m, &sub, kind);
+        let c = out_cell(m, &sub, kind)?;
         if !m.unify(subc, c) {
             return Ok(false);
         }
@@ -1062,14 +1062,14 @@ fn convert2(m: &mut Machine, x: Cell, y: Cell, xs: (&str, Out), ys: (&str, Out))
         if !matches!(y, Cell::Ref(_)) {
             return Ok(text_arg(m, y, ys.0)? == t);
         }
-        return Ok(unify_text(m, y, &t, ys.1));
+        return unify_text(m, y, &t, ys.1);
     }
     let y = m.deref(y);
     if let Cell::Ref(_) = y {
         return Err(PrologError::Instantiation);
     }
     let t = text_arg(m, y, ys.0)?;
-    Ok(unify_text(m, x, &t, xs.1))
+    unify_text(m, x, &t, xs.1)
 }
 
 /// `number_string(?Number, ?String)`: as SWI-Prolog documents it, layout
@@ -1117,7 +1117,7 @@ fn term_text2(m: &mut Machine, args: &[Cell], kind: Out) -> PResult<bool> {
         return Ok(m.unify(args[0], t));
     }
     let s = term_text(m, args[0]);
-    let c = out_cell(m, &s, kind);
+    let c = out_cell(m, &s, kind)?;
     Ok(m.unify(a, c))
 }
 
@@ -1203,7 +1203,7 @@ fn case_convert(m: &mut Machine, args: &[Cell], f: fn(char) -> char, kind: Out) 
     if kind == Out::Atom && u.is_compound() {
         return Err(PrologError::type_err("atom", u));
     }
-    Ok(unify_text(m, u, &r, kind))
+    unify_text(m, u, &r, kind)
 }
 
 /// `atomic_list_concat(+List, -Atom)`.
@@ -1219,7 +1219,7 @@ fn atomic_list_concat2(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
         s.push_str(&text_arg(m, e, "text")?);
         fits(s.len(), room)?;
     }
-    Ok(unify_text(m, args[1], &s, Out::Atom))
+    unify_text(m, args[1], &s, Out::Atom)
 }
 
 /// `atomic_list_concat(?List, +Separator, ?Atom)`: join List with the
@@ -1250,7 +1250,7 @@ fn atomic_list_concat3(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
             s.push_str(&text_arg(m, e, "text")?);
             fits(s.len(), room)?;
         }
-        return Ok(unify_text(m, args[2], &s, Out::Atom));
+        return unify_text(m, args[2], &s, Out::Atom);
     }
     let full_c = m.deref(args[2]);
     if let Cell::Ref(_) = full_c {

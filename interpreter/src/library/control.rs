@@ -124,13 +124,15 @@ fn findall_add(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     // `findall(X, repeat, L)` is a resource error, not the process killed
     // for memory.
     let cell = std::mem::size_of::<Cell>() as u64;
-    if m.stack_used() + t.cells.len() as u64 * cell > m.stack_limit() {
+    // Its strings and big integers, in cells' worth.
+    let size = t.cells.len() + t.side_bytes().div_ceil(cell) as usize;
+    if m.stack_used() + size as u64 * cell > m.stack_limit() {
         return Err(PrologError::Resource(Atom::new("memory")));
     }
     m.handles_escape(&t, Escape::Carried);
     match m.bags.get_mut(id as usize) {
         Some(b) => {
-            b.cells += t.cells.len();
+            b.cells += size;
             b.answers.push(t);
         }
         None => return Err(PrologError::existence_err("findall_bag", args[0])),

@@ -229,15 +229,15 @@ fn clause_parts(m: &mut Machine, c: &Clause) -> Option<(Cell, Cell)> {
 struct HeapMark(usize, usize, usize);
 
 fn heap_mark(m: &Machine) -> HeapMark {
-    HeapMark(m.heap.cells.len(), m.heap.bigs.len(), m.heap.strs.len())
+    let (b, s) = m.heap.side_len();
+    HeapMark(m.heap.cells.len(), b, s)
 }
 
 /// Forget everything built above the mark. Only valid when nothing older
 /// points there: the bindings into it were undone by `Machine::tentative`.
 fn heap_release(m: &mut Machine, k: HeapMark) {
     m.heap.cells.truncate(k.0);
-    m.heap.bigs.truncate(k.1);
-    m.heap.strs.truncate(k.2);
+    m.heap.truncate_side(k.1, k.2);
 }
 
 /// The first-argument key of a call.
@@ -382,7 +382,10 @@ fn assert_clause(m: &mut Machine, t: Cell, front: bool) -> PResult<bool> {
     } else {
         m.heap.compound(atoms::NECK, &[head, body])
     };
-    let (_, _, clause) = compile_clause(&m.heap, &m.db, term)?;
+    let (_, _, mut clause) = compile_clause(&m.heap, &m.db, term)?;
+    if !clause.charge_within(m.stack_limit()) {
+        return Err(PrologError::Resource(Atom::new("memory")));
+    }
     m.handles_escape(&clause.term, Escape::Kept);
     pred.add_clause(clause, front);
     Ok(true)

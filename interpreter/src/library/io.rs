@@ -1707,9 +1707,15 @@ fn memory_spec(m: &Machine, c: Cell) -> Option<(&'static str, Cell, Option<Cell>
 }
 
 /// Unify the text captured for a memory sink.
-fn unify_memory(m: &mut Machine, kind: &str, out: Cell, tail: Option<Cell>, text: &str) -> bool {
+fn unify_memory(
+    m: &mut Machine,
+    kind: &str,
+    out: Cell,
+    tail: Option<Cell>,
+    text: &str,
+) -> PResult<bool> {
     let v = match kind {
-        "atom" => Cell::Atom(Atom::new(text)),
+        "atom" => Cell::Atom(m.new_atom(text)?),
         "string" => crate::machine::Heap::string(&mut m.heap, text),
         "codes" => {
             let items: Vec<Cell> = text.chars().map(|c| Cell::Int(c as i64)).collect();
@@ -1722,7 +1728,7 @@ fn unify_memory(m: &mut Machine, kind: &str, out: Cell, tail: Option<Cell>, text
             m.heap.list_with_tail(&items, t)
         }
     };
-    m.unify(out, v)
+    Ok(m.unify(out, v))
 }
 
 /// The ISO error for a format engine error (SWI-Prolog's terms).
@@ -1919,7 +1925,7 @@ fn format_impl(m: &mut Machine, sink: Option<Cell>, f: Cell, args: Cell) -> PRes
                 return Err(PrologError::Resource(Atom::new("memory")));
             }
             let (o, t) = (keep[0], keep.get(1).copied());
-            Ok(unify_memory(m, kind, o, t, &out))
+            unify_memory(m, kind, o, t, &out)
         }
     }
 }
@@ -2013,7 +2019,7 @@ fn wot_done(m: &mut Machine, a: &[Cell]) -> PResult<bool> {
     let text = end_redirect(m, t).unwrap_or_default();
     let spec = m.deref(a[1]);
     match memory_spec(m, spec) {
-        Some((kind, o, tail)) => Ok(unify_memory(m, kind, o, tail, &text)),
+        Some((kind, o, tail)) => unify_memory(m, kind, o, tail, &text),
         None => Ok(true),
     }
 }

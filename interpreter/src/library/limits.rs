@@ -66,7 +66,7 @@ fn inference_limit_push(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     let limit = match m.deref(args[0]) {
         Cell::Int(n) if n >= 0 => n as u64,
         c @ Cell::Int(_) => return Err(PrologError::domain_err("not_less_than_zero", c)),
-        Cell::Big(b) if m.heap.bigs[b as usize].sign() == num_bigint::Sign::Minus => {
+        Cell::Big(b) if m.heap.big_arc(b).sign() == num_bigint::Sign::Minus => {
             return Err(PrologError::domain_err("not_less_than_zero", Cell::Big(b)))
         }
         Cell::Big(_) => u64::MAX / 2,
@@ -200,7 +200,7 @@ fn sleep(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     let secs = match m.deref(args[0]) {
         Cell::Int(n) => n as f64,
         Cell::Flt(f) => f,
-        Cell::Big(b) if m.heap.bigs[b as usize].sign() == num_bigint::Sign::Minus => 0.0,
+        Cell::Big(b) if m.heap.big_arc(b).sign() == num_bigint::Sign::Minus => 0.0,
         Cell::Big(_) => 1.0e9,
         Cell::Ref(_) => return Err(PrologError::Instantiation),
         c => return Err(PrologError::type_err("float", c)),

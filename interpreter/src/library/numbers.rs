@@ -14,7 +14,7 @@ fn int_arg(m: &Machine, c: Cell) -> PResult<Option<BigInt>> {
     match m.deref(c) {
         Cell::Ref(_) => Ok(None),
         Cell::Int(i) => Ok(Some(BigInt::from(i))),
-        Cell::Big(i) => Ok(Some(m.heap.bigs[i as usize].as_ref().clone())),
+        Cell::Big(i) => Ok(Some(m.heap.big_arc(i).as_ref().clone())),
         c => Err(PrologError::type_err("integer", c)),
     }
 }

@@ -242,9 +242,62 @@ pub struct Clause {
     /// middle of a long list would copy the list) and still be seen by the
     /// calls that started before the retract: the logical update view.
     pub died: std::sync::atomic::AtomicU64,
+    /// The bytes this clause adds to [`asserted_bytes`] (0 for a clause
+    /// that was consulted, not asserted), given back when it is freed.
+    charged: u64,
+}
+
+/// The bytes the clauses that programs asserted take, over every database
+/// of the process, while those clauses live (a retracted clause lives on
+/// while a running call still holds it, logical update view). Atoms and
+/// these clauses are the memory a program can grow that is not on an
+/// engine's stacks: `assertz/1` past the `stack_limit` flag's bytes is
+/// `resource_error(memory)`, as a string past it is.
+static ASSERTED_BYTES: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+
+/// The bytes asserted clauses hold now (see [`ASSERTED_BYTES`]).
+pub fn asserted_bytes() -> u64 {
+    ASSERTED_BYTES.load(std::sync::atomic::Ordering::Relaxed)
+}
+
+impl Drop for Clause {
+    fn drop(&mut self) {
+        if self.charged > 0 {
+            ASSERTED_BYTES.fetch_sub(self.charged, std::sync::atomic::Ordering::Relaxed);
+        }
+    }
 }
 
 impl Clause {
+    /// About the bytes the clause takes: its cells (template and term),
+    /// instructions, texts and the record itself.
+    pub fn size(&self) -> u64 {
+        let cell = std::mem::size_of::<Cell>();
+        ((self.cells.len() + self.term.cells.len()) * cell
+            + self.body.len() * std::mem::size_of::<Instr>()
+            + self.head_ops.len() * std::mem::size_of::<HeadOp>()
+            + self.subs.len() * std::mem::size_of::<Sub>()
+            + self.chain.len() * std::mem::size_of::<Put>()
+            + std::mem::size_of::<Clause>()) as u64
+            + self.term.side_bytes() * 2
+    }
+
+    /// Charge the clause to the asserted bytes unless they would then pass
+    /// `limit`: `false` (and nothing charged) when they would.
+    pub fn charge_within(&mut self, limit: u64) -> bool {
+        use std::sync::atomic::Ordering;
+        let size = self.size();
+        let ok = ASSERTED_BYTES
+            .fetch_update(Ordering::Relaxed, Ordering::Relaxed, |b| {
+                b.checked_add(size).filter(|&n| n <= limit)
+            })
+            .is_ok();
+        if ok {
+            self.charged = size;
+        }
+        ok
+    }
+
     /// Template cell `i`, for an index the compiler made: a call's
     /// argument cells and a block's cells lie inside `cells`, so the
     /// solver reads them without a bounds check.
@@ -589,6 +642,7 @@ impl<'a, S: Store> Compiler<'a, S> {
                 term,
                 erased: AtomicBool::new(false),
                 died: std::sync::atomic::AtomicU64::new(u64::MAX),
+                charged: 0,
             },
             self.var_cells,
         )

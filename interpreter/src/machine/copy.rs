@@ -155,10 +155,7 @@ pub fn materialize(heap: &mut Heap, t: &FlatTerm, vars: &mut Vec<Cell>) -> Cell 
     // need rewriting. This is one pass, no recursion.
     let root = t.cells[0];
     let base = heap.cells.len() as u32;
-    let bbase = heap.bigs.len() as u32;
-    let sbase = heap.strs.len() as u32;
-    heap.bigs.extend(t.bigs.iter().cloned());
-    heap.strs.extend(t.strs.iter().cloned());
+    let (bbase, sbase) = heap.extend_side(&t.bigs, &t.strs);
     let shift = |c: Cell| -> Cell {
         match c {
             Cell::Ref(n) => vars[n as usize],

@@ -144,8 +144,9 @@ impl Machine {
         marks.compute_ranks();
 
         // Side tables: which big integers and strings are live.
-        let mut big_live = vec![false; self.heap.bigs.len()];
-        let mut str_live = vec![false; self.heap.strs.len()];
+        let (nb, ns) = self.heap.side_len();
+        let mut big_live = vec![false; nb];
+        let mut str_live = vec![false; ns];
         let note = |c: Cell, bl: &mut Vec<bool>, sl: &mut Vec<bool>| match c {
             Cell::Big(i) => bl[i as usize] = true,
             Cell::Str(i) => sl[i as usize] = true,
@@ -196,16 +197,7 @@ impl Machine {
             }
         }
         self.heap.cells.truncate(live);
-        let mut i = 0;
-        self.heap.bigs.retain(|_| {
-            i += 1;
-            big_live[i - 1]
-        });
-        let mut i = 0;
-        self.heap.strs.retain(|_| {
-            i += 1;
-            str_live[i - 1]
-        });
+        self.heap.retain_side(&big_live, &str_live);
 
         for fr in self.frames.iter_mut() {
             fr.vars = marks.rank(fr.vars.min(len as u32));

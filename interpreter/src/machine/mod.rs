@@ -55,6 +55,10 @@ type ClauseList = Arc<database::ClauseList>;
 /// garbage) spend 20 % of its time in the collector.
 const GC_MIN_CELLS: usize = 1 << 20;
 
+/// The bytes of strings and big integers below which no collection is made
+/// for their sake.
+const GC_MIN_SIDE_BYTES: u64 = 64 << 20;
+
 /// The most goals a meta-called control structure may hold (see
 /// `check_callable_body`).
 const MAX_BODY_GOALS: usize = 10_000_000;
@@ -163,7 +167,8 @@ pub struct Bag {
     /// own choicepoint sits above this height; once the height is back at
     /// or below it without a collect, an exception abandoned the bag.
     pub cp_height: usize,
-    /// The cells of the answers (counted against the `stack_limit` flag).
+    /// The cells of the answers, their strings and big integers in cells'
+    /// worth (counted against the `stack_limit` flag).
     pub cells: usize,
 }
 
@@ -218,6 +223,9 @@ pub struct Machine {
     /// crate, the random generator), keyed by type.
     pub ext: FxHashMap<std::any::TypeId, Box<dyn Any>>,
     gc_threshold: usize,
+    /// A collection is due once the strings and big integers take this
+    /// many bytes (twice what the last collection left, or more).
+    gc_side_threshold: u64,
     catch_exit: Arc<Clause>,
     /// Cells that code outside the solver (the toplevel, the loader, tests)
     /// holds across a query: the collector keeps them alive and updates
@@ -273,6 +281,7 @@ impl Machine {
             bags: Vec::new(),
             ext: FxHashMap::default(),
             gc_threshold: GC_MIN_CELLS,
+            gc_side_threshold: GC_MIN_SIDE_BYTES,
             catch_exit,
             roots: Vec::new(),
             gc_reclaimed: 0,
@@ -483,14 +492,8 @@ impl Machine {
     /// A big integer or string of the template, copied to the heap's tables.
     fn build_leaf(&mut self, cl: &Clause, t: Cell) -> Cell {
         match t {
-            Cell::Big(i) => {
-                self.heap.bigs.push(cl.bigs[i as usize].clone());
-                Cell::Big(self.heap.bigs.len() as u32 - 1)
-            }
-            Cell::Str(i) => {
-                self.heap.strs.push(cl.strs[i as usize].clone());
-                Cell::Str(self.heap.strs.len() as u32 - 1)
-            }
+            Cell::Big(i) => self.heap.push_big(cl.bigs[i as usize].clone()),
+            Cell::Str(i) => self.heap.push_str(cl.strs[i as usize].clone()),
             other => other,
         }
     }
@@ -1353,10 +1356,11 @@ impl Machine {
         // A passed deadline is thrown by the next call or retry (not
         // here, where the call may be a handler's).
         self.check_deadline();
-        if self.heap.len() > self.gc_threshold {
+        if self.heap.len() > self.gc_threshold || self.heap.side_bytes() > self.gc_side_threshold {
             self.gc();
             let live = self.heap.len();
             self.gc_threshold = (live * 2).max(GC_MIN_CELLS);
+            self.gc_side_threshold = (self.heap.side_bytes() * 2).max(GC_MIN_SIDE_BYTES);
         }
         let limit = self.stack_limit();
         if self.stack_used() > limit {
@@ -1370,6 +1374,17 @@ impl Machine {
         Ok(())
     }
 
+    /// The atom of a text a program made (`atom_codes/2`, `atom_concat/3`,
+    /// `term_to_atom/2`, `format/3` to an atom, ...): atoms are never freed,
+    /// so the atom table, all engines' atoms together, may hold at most the
+    /// `stack_limit` flag's bytes; a new atom past that is
+    /// `resource_error(memory)`. (A program that quotes a term into an atom
+    /// and recurses on it doubles the table at each level.)
+    pub fn new_atom(&self, s: &str) -> PResult<Atom> {
+        Atom::new_within(s, self.stack_limit())
+            .ok_or_else(|| PrologError::Resource(Atom::new("memory")))
+    }
+
     /// The `stack_limit` flag, in bytes.
     pub fn stack_limit(&self) -> u64 {
         self.db
@@ -1379,7 +1394,8 @@ impl Machine {
             .unwrap_or(1 << 30)
     }
 
-    /// The bytes the `stack_limit` flag bounds: the heap, frames,
+    /// The bytes the `stack_limit` flag bounds: the heap (its cells, and
+    /// the texts of its strings and digits of its big integers), frames,
     /// choicepoints, trail and the answers `findall/3` has collected so far
     /// (which live off the heap until the bag is made a list; a bag an
     /// exception abandoned, its choicepoint gone, is not counted).
@@ -1394,6 +1410,7 @@ impl Machine {
             + self.frames.len() * std::mem::size_of::<Frame>()
             + self.cps.len() * std::mem::size_of::<ChoicePoint>()
             + self.trail.len() * std::mem::size_of::<TrailEntry>()) as u64
+            + self.heap.side_bytes()
     }
 
     // ----------------------------------------------------------- errors
@@ -1631,9 +1648,7 @@ impl Machine {
             self.cps.clear();
             self.argstack.clear();
             self.frames.clear();
-            self.heap.cells.clear();
-            self.heap.bigs.clear();
-            self.heap.strs.clear();
+            self.heap.clear();
             self.hb = 0;
             // Bags an exception abandoned: their carried handles are
             // dropped (the trail above has been undone already).

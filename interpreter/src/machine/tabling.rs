@@ -318,27 +318,19 @@ impl TermSet {
         }
         // Relative address `width` (the first block) lands at the top.
         let base = (heap.cells.len() as u32).wrapping_sub(width as u32);
-        let mut bmap: FxHashMap<u32, u32> = FxHashMap::default();
-        let mut smap: FxHashMap<u32, u32> = FxHashMap::default();
+        let mut bmap: FxHashMap<u32, Cell> = FxHashMap::default();
+        let mut smap: FxHashMap<u32, Cell> = FxHashMap::default();
         let mut shift = |heap: &mut Heap, c: Cell| -> Cell {
             match c {
                 Cell::Ref(n) => vars[n as usize],
                 Cell::Cmp(a) => Cell::Cmp(a.wrapping_add(base)),
                 Cell::Lst(a) => Cell::Lst(a.wrapping_add(base)),
-                Cell::Big(b) => {
-                    let id = *bmap.entry(b).or_insert_with(|| {
-                        heap.bigs.push(self.bigs[b as usize].clone());
-                        heap.bigs.len() as u32 - 1
-                    });
-                    Cell::Big(id)
-                }
-                Cell::Str(b) => {
-                    let id = *smap.entry(b).or_insert_with(|| {
-                        heap.strs.push(self.strs[b as usize].clone());
-                        heap.strs.len() as u32 - 1
-                    });
-                    Cell::Str(id)
-                }
+                Cell::Big(b) => *bmap
+                    .entry(b)
+                    .or_insert_with(|| heap.push_big(self.bigs[b as usize].clone())),
+                Cell::Str(b) => *smap
+                    .entry(b)
+                    .or_insert_with(|| heap.push_str(self.strs[b as usize].clone())),
                 other => other,
             }
         };

@@ -98,12 +98,12 @@ impl Machine {
                     }
                 }
                 (Cell::Big(x), Cell::Big(y)) => {
-                    if self.heap.bigs[x as usize] != self.heap.bigs[y as usize] {
+                    if self.heap.big_arc(x) != self.heap.big_arc(y) {
                         return false;
                     }
                 }
                 (Cell::Str(x), Cell::Str(y)) => {
-                    if self.heap.strs[x as usize] != self.heap.strs[y as usize] {
+                    if self.heap.str_arc(x) != self.heap.str_arc(y) {
                         return false;
                     }
                 }
@@ -385,12 +385,12 @@ impl Machine {
                             stack.push((cl.cells[i as usize], Cell::Ref(j)));
                         }
                         (Cell::Big(i), Cell::Big(j)) => {
-                            if *cl.bigs[i as usize] != *self.heap.bigs[j as usize] {
+                            if *cl.bigs[i as usize] != **self.heap.big_arc(j) {
                                 return false;
                             }
                         }
                         (Cell::Str(i), Cell::Str(j)) => {
-                            if *cl.strs[i as usize] != *self.heap.strs[j as usize] {
+                            if *cl.strs[i as usize] != **self.heap.str_arc(j) {
                                 return false;
                             }
                         }

@@ -11,11 +11,34 @@
 //! passing that word between their cores. The texts are kept, besides the
 //! table, in slots that are written once and read with one atomic load.
 //! Atoms are never freed: the set of names a knowledge base uses is small and
-//! bounded.
+//! bounded. What a program makes at run time is bounded instead: the table
+//! keeps the bytes it holds ([`text_bytes`]), and the texts a program turns
+//! into atoms (`atom_codes/2`, `atom_concat/3`, `term_to_atom/2`, ...) are
+//! interned through [`Atom::new_within`], which refuses a new atom once the
+//! table would pass the engine's `stack_limit` (a `resource_error(memory)`
+//! then, where the process would otherwise grow until it is killed).
 
 use rustc_hash::FxHashMap;
 use std::cell::RefCell;
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{LazyLock, OnceLock, RwLock};
+
+/// The bytes the atom table holds: each atom's text and its bookkeeping
+/// (the table's entry, its index entry and its slot; [`atom_cost`]).
+static TEXT_BYTES: AtomicU64 = AtomicU64::new(0);
+
+/// What one atom of `len` bytes costs the table: its text, and about a
+/// hundred bytes for its entries in the table, the index, the slots and the
+/// threads' maps of known names (measured: a million new atoms of 20 bytes
+/// take about 110 MB).
+fn atom_cost(len: usize) -> u64 {
+    len as u64 + 96
+}
+
+/// The bytes the atom table holds, all atoms of the process.
+pub fn text_bytes() -> u64 {
+    TEXT_BYTES.load(Ordering::Relaxed)
+}
 
 /// An interned atom.
 #[derive(Clone, Copy, PartialEq, Eq, Hash, Debug, PartialOrd, Ord)]
@@ -44,6 +67,7 @@ impl Interner {
         }
         // Leaking is deliberate: atoms live as long as the process.
         let s: &'static str = Box::leak(s.to_owned().into_boxed_str());
+        TEXT_BYTES.fetch_add(atom_cost(s.len()), Ordering::Relaxed);
         let i = self.names.len() as u32;
         self.names.push(s);
         self.index.insert(s, i);
@@ -88,13 +112,34 @@ thread_local! {
 impl Atom {
     /// Intern `s`.
     pub fn new(s: &str) -> Atom {
+        match Atom::new_within(s, u64::MAX) {
+            Some(a) => a,
+            // Not reached: no table is past `u64::MAX` bytes.
+            None => Atom(0),
+        }
+    }
+
+    /// Intern `s`, unless it is new and the table would then hold more
+    /// than `limit` bytes ([`text_bytes`]). A name already interned is
+    /// always found.
+    pub fn new_within(s: &str, limit: u64) -> Option<Atom> {
         if let Some(i) = KNOWN.with_borrow(|k| k.get(s).copied()) {
-            return Atom(i);
+            return Some(Atom(i));
         }
         let known = TABLE.read().expect("atom table").index.get(s).copied();
         let i = match known {
             Some(i) => i,
-            None => TABLE.write().expect("atom table").intern(s),
+            None => {
+                let mut t = TABLE.write().expect("atom table");
+                // Checked under the lock: another thread may have
+                // interned it (or filled the table) meanwhile.
+                if !t.index.contains_key(s)
+                    && text_bytes().saturating_add(atom_cost(s.len())) > limit
+                {
+                    return None;
+                }
+                t.intern(s)
+            }
         };
         let a = Atom(i);
         KNOWN.with_borrow_mut(|k| {
@@ -106,7 +151,7 @@ impl Atom {
             }
             k.insert(a.name(), i)
         });
-        a
+        Some(a)
     }
 
     /// The atom's text.

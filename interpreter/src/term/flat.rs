@@ -13,6 +13,18 @@ use num_bigint::BigInt;
 use rustc_hash::FxHashMap as HashMap;
 use std::sync::Arc;
 
+/// What a string costs in a side table: its text and the shared pointer to
+/// it. A text two entries share is counted twice, an over-estimate only
+/// where one large literal is live many times over.
+pub fn str_cost(s: &str) -> u64 {
+    s.len() as u64 + 16
+}
+
+/// What a big integer costs in a side table: its digits and the pointer.
+pub fn big_cost(b: &BigInt) -> u64 {
+    b.bits() / 8 + 32
+}
+
 /// A term that owns its cells.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct FlatTerm {
@@ -33,6 +45,13 @@ impl FlatTerm {
             cells: vec![c],
             ..Default::default()
         }
+    }
+
+    /// The bytes its strings and big integers take (what the `stack_limit`
+    /// flag counts for them, as for the heap's).
+    pub fn side_bytes(&self) -> u64 {
+        self.bigs.iter().map(|b| big_cost(b)).sum::<u64>()
+            + self.strs.iter().map(|s| str_cost(s)).sum::<u64>()
     }
 
     /// The root cell.
