@@ -78,7 +78,7 @@ const FAST_DEPTH: u32 = 4;
 /// `integer_rounding_function` flag), `mod` takes the divisor's sign, `rem`
 /// the dividend's, `>>` is an arithmetic shift.
 #[inline]
-fn fast_eval(m: &Machine, t: Cell) -> Option<i64> {
+pub(crate) fn fast_eval(m: &Machine, t: Cell) -> Option<i64> {
     operand(m, t, FAST_DEPTH)
 }
 

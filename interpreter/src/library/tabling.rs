@@ -395,7 +395,7 @@ fn reach(db: &Database, decls: &Decls, start: (Atom, u32)) -> Reach {
                 continue;
             }
             for i in &c.body {
-                if let Instr::Call(q, _) = i {
+                if let Instr::Call(q, _) | Instr::Inline(_, _, q) = i {
                     look((q.name, q.arity));
                 }
             }

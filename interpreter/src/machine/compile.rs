@@ -142,6 +142,113 @@ pub enum Instr {
     SoftCut(u32),
     /// Fail.
     Fail,
+    /// Run a builtin in place (see [`Inline`]), its arguments the template
+    /// cells from the index. The predicate is kept for the readers of a
+    /// body's calls (tabling's dependency scan).
+    Inline(Inline, u32, Arc<Predicate>),
+}
+
+/// The builtins a clause body runs in place instead of calling: `=/2`,
+/// `==/2`, `\==/2` and the type tests of one cell, which can raise no
+/// error, and `is/2`, the arithmetic comparisons, `arg/3` and `functor/3`
+/// in their common cases (small integers; a bound term), which go to the
+/// builtin's call for every other case and so for every error. They are
+/// most of the calls in programs that take terms apart (`unify` makes more
+/// calls to `=/2` than to its own predicates), none leaves a choicepoint,
+/// and no program can redefine them, so the call (registers, the dispatch,
+/// the native's frame) is pure overhead. They still count as inferences,
+/// as calls do.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Inline {
+    /// `=/2`.
+    Unify,
+    /// `==/2`.
+    Same,
+    /// `\==/2`.
+    NotSame,
+    /// `var/1`.
+    Var,
+    /// `nonvar/1`.
+    Nonvar,
+    /// `atom/1`.
+    Atom,
+    /// `number/1`.
+    Number,
+    /// `integer/1`.
+    Integer,
+    /// `float/1`.
+    Float,
+    /// `atomic/1`.
+    Atomic,
+    /// `compound/1`.
+    Compound,
+    /// `callable/1`.
+    Callable,
+    /// `is/2` over small integers.
+    Is,
+    /// `</2` over small integers.
+    Lt,
+    /// `>/2` over small integers.
+    Gt,
+    /// `=</2` over small integers.
+    Le,
+    /// `>=/2` over small integers.
+    Ge,
+    /// `=:=/2` over small integers.
+    ArEq,
+    /// `=\=/2` over small integers.
+    ArNe,
+    /// `arg/3` with a small integer and a compound.
+    Arg,
+    /// `functor/3` of a bound term.
+    Functor,
+}
+
+impl Inline {
+    /// The inline form of a builtin, if it has one.
+    pub fn of(name: &str, arity: u32) -> Option<Inline> {
+        Some(match (name, arity) {
+            ("=", 2) => Inline::Unify,
+            ("==", 2) => Inline::Same,
+            ("\\==", 2) => Inline::NotSame,
+            ("var", 1) => Inline::Var,
+            ("nonvar", 1) => Inline::Nonvar,
+            ("atom", 1) => Inline::Atom,
+            ("number", 1) => Inline::Number,
+            ("integer", 1) => Inline::Integer,
+            ("float", 1) => Inline::Float,
+            ("atomic", 1) => Inline::Atomic,
+            ("compound", 1) => Inline::Compound,
+            ("callable", 1) => Inline::Callable,
+            ("is", 2) => Inline::Is,
+            ("<", 2) => Inline::Lt,
+            (">", 2) => Inline::Gt,
+            ("=<", 2) => Inline::Le,
+            (">=", 2) => Inline::Ge,
+            ("=:=", 2) => Inline::ArEq,
+            ("=\\=", 2) => Inline::ArNe,
+            ("arg", 3) => Inline::Arg,
+            ("functor", 3) => Inline::Functor,
+            _ => return None,
+        })
+    }
+
+    /// The test of one dereferenced cell (the type tests).
+    #[inline(always)]
+    pub fn test(self, c: Cell) -> bool {
+        match self {
+            Inline::Var => matches!(c, Cell::Ref(_)),
+            Inline::Nonvar => !matches!(c, Cell::Ref(_)),
+            Inline::Atom => matches!(c, Cell::Atom(_)),
+            Inline::Number => c.is_number(),
+            Inline::Integer => c.is_integer(),
+            Inline::Float => matches!(c, Cell::Flt(_)),
+            Inline::Atomic => c.is_atomic(),
+            Inline::Compound => c.is_compound(),
+            Inline::Callable => matches!(c, Cell::Atom(_) | Cell::Cmp(_) | Cell::Lst(_)),
+            _ => false,
+        }
+    }
 }
 
 /// How one subterm of a compiled head meets its heap cell (see
@@ -484,6 +591,11 @@ impl<'a, S: Store> Compiler<'a, S> {
                 Task::Goal(g, cut) => self.goal(g, cut, &mut tasks)?,
             }
         }
+        // A body of one goal stays a call: a chain rule needs no frame
+        // (see `Machine::enter_clause`), which costs more than the call.
+        if let [Instr::Inline(_, base, p)] = self.body.as_slice() {
+            self.body = vec![Instr::Call(p.clone(), *base)];
+        }
         // Resolve labels.
         for i in self.body.iter_mut() {
             match i {
@@ -594,7 +706,14 @@ impl<'a, S: Store> Compiler<'a, S> {
                 } else {
                     self.args_block(args, arity)
                 };
-                self.body.push(Instr::Call(p, base));
+                // Only where the library defines the builtin (an engine
+                // with the control table alone does not).
+                match Inline::of(name.name(), arity) {
+                    Some(op) if p.native.get().is_some() => {
+                        self.body.push(Instr::Inline(op, base, p))
+                    }
+                    _ => self.body.push(Instr::Call(p, base)),
+                }
             }
         }
         Ok(())

@@ -36,7 +36,7 @@ pub mod unify;
 mod tests;
 
 use crate::term::{atoms, Atom, Cell, FlatTerm, Store};
-use compile::{Clause, HeadOp, Instr, Key, Put, Sub};
+use compile::{Clause, HeadOp, Inline, Instr, Key, Put, Sub};
 use database::{Database, NativeFn, Predicate};
 use error::{Culprit, PResult, PrologError};
 pub use heap::Heap;
@@ -1205,33 +1205,7 @@ impl Machine {
                     let p: &Predicate = p;
                     let p: *const Predicate = p;
                     // SAFETY: predicates live as long as the database.
-                    let p: &Predicate = unsafe { &*p };
-                    let n = p.arity as usize;
-                    self.areg.clear();
-                    self.areg.reserve(n);
-                    for k in 0..n {
-                        let t = cl.template_cell(base + k as u32);
-                        let v = self.frame_arg(cl, t, vars);
-                        // SAFETY: room for `n` cells was reserved above and
-                        // building an argument never touches the registers.
-                        unsafe {
-                            self.areg.as_mut_ptr().add(k).write(v);
-                            self.areg.set_len(k + 1);
-                        }
-                    }
-                    let next = if pc + 1 == cl.body.len() {
-                        parent
-                    } else {
-                        Cont {
-                            frame: f as u32,
-                            pc: pc as u32 + 1,
-                        }
-                    };
-                    self.polls = self.polls.wrapping_add(1);
-                    if self.polls & 0xfff == 0 {
-                        self.poll()?;
-                    }
-                    if !self.dispatch(p, next)? && !self.backtrack()? {
+                    if !self.call_instr(unsafe { &*p }, cl, *base, vars, f, pc, parent)? {
                         return Ok(false);
                     }
                 }
@@ -1275,8 +1249,156 @@ impl Machine {
                         return Ok(false);
                     }
                 }
+                Instr::Inline(op, base, p) => {
+                    let (op, base) = (*op, *base);
+                    // An inference, as the call it stands for; at the limit
+                    // the call raises it.
+                    let ok = if self.inferences < self.stop_at {
+                        self.inline(op, cl, base, vars)
+                    } else {
+                        None
+                    };
+                    let Some(ok) = ok else {
+                        // The builtin's own call, for the cases the inline
+                        // form leaves to it.
+                        let p: &Predicate = p;
+                        let p: *const Predicate = p;
+                        // SAFETY: predicates live as long as the database.
+                        if !self.call_instr(unsafe { &*p }, cl, base, vars, f, pc, parent)? {
+                            return Ok(false);
+                        }
+                        continue;
+                    };
+                    self.inferences += 1;
+                    // The poll comes after: the collector moves the frame's
+                    // variables, read above.
+                    self.polls = self.polls.wrapping_add(1);
+                    if self.polls & 0xfff == 0 {
+                        self.poll()?;
+                    }
+                    if ok {
+                        self.cont.pc += 1;
+                    } else if !self.backtrack()? {
+                        return Ok(false);
+                    }
+                }
             }
         }
+    }
+
+    /// Call instruction `pc` of frame `f`'s clause `cl`: `p` with the
+    /// arguments at template cell `base`, continuing with the next
+    /// instruction, or with `parent` after the last. `Ok(false)` when it
+    /// failed and nothing is left to backtrack to.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn call_instr(
+        &mut self,
+        p: &Predicate,
+        cl: &Clause,
+        base: u32,
+        vars: u32,
+        f: usize,
+        pc: usize,
+        parent: Cont,
+    ) -> PResult<bool> {
+        let n = p.arity as usize;
+        self.areg.clear();
+        self.areg.reserve(n);
+        for k in 0..n {
+            let t = cl.template_cell(base + k as u32);
+            let v = self.frame_arg(cl, t, vars);
+            // SAFETY: room for `n` cells was reserved above and
+            // building an argument never touches the registers.
+            unsafe {
+                self.areg.as_mut_ptr().add(k).write(v);
+                self.areg.set_len(k + 1);
+            }
+        }
+        let next = if pc + 1 == cl.body.len() {
+            parent
+        } else {
+            Cont {
+                frame: f as u32,
+                pc: pc as u32 + 1,
+            }
+        };
+        self.polls = self.polls.wrapping_add(1);
+        if self.polls & 0xfff == 0 {
+            self.poll()?;
+        }
+        Ok(self.dispatch(p, next)? || self.backtrack()?)
+    }
+
+    /// Run an inline builtin ([`Inline`]) over the arguments at template
+    /// cell `base` of `cl` (a frame's clause, its variables at `vars`):
+    /// whether it succeeded, or `None` for a case it leaves to the
+    /// builtin's call (which then raises any error).
+    #[inline(always)]
+    fn inline(&mut self, op: Inline, cl: &Clause, base: u32, vars: u32) -> Option<bool> {
+        use crate::library::arith_preds::fast_eval;
+        let a = self.frame_arg(cl, cl.template_cell(base), vars);
+        let arg = |m: &mut Machine, k: u32| m.frame_arg(cl, cl.template_cell(base + k), vars);
+        Some(match op {
+            Inline::Unify => {
+                let b = arg(self, 1);
+                self.unify(a, b)
+            }
+            Inline::Same | Inline::NotSame => {
+                let b = arg(self, 1);
+                (unify::compare(&self.heap, a, b) == std::cmp::Ordering::Equal)
+                    == (op == Inline::Same)
+            }
+            Inline::Is => {
+                let e = arg(self, 1);
+                let v = fast_eval(self, e)?;
+                self.unify(a, Cell::Int(v))
+            }
+            Inline::Lt | Inline::Gt | Inline::Le | Inline::Ge | Inline::ArEq | Inline::ArNe => {
+                let x = fast_eval(self, a)?;
+                let e = arg(self, 1);
+                let y = fast_eval(self, e)?;
+                match op {
+                    Inline::Lt => x < y,
+                    Inline::Gt => x > y,
+                    Inline::Le => x <= y,
+                    Inline::Ge => x >= y,
+                    Inline::ArEq => x == y,
+                    _ => x != y,
+                }
+            }
+            Inline::Arg => {
+                let Cell::Int(i) = self.heap.deref(a) else {
+                    return None;
+                };
+                let t = arg(self, 1);
+                let t = self.heap.deref(t);
+                let (_, arity, first) = match t {
+                    Cell::Cmp(_) | Cell::Lst(_) => self.heap.functor_of(t)?,
+                    _ => return None,
+                };
+                if i < 1 || i > arity as i64 {
+                    return None;
+                }
+                let x = self.heap.cell(first + i as u32 - 1);
+                let out = arg(self, 2);
+                self.unify(x, out)
+            }
+            Inline::Functor => {
+                let t = self.heap.deref(a);
+                if matches!(t, Cell::Ref(_)) {
+                    return None;
+                }
+                let (name, arity) = match self.heap.functor_of(t) {
+                    Some((f, n, _)) => (Cell::Atom(f), n as i64),
+                    None => (t, 0),
+                };
+                let n = arg(self, 1);
+                let k = arg(self, 2);
+                self.unify(n, name) && self.unify(k, Cell::Int(arity))
+            }
+            _ => op.test(self.heap.deref(a)),
+        })
     }
 
     /// The ball of an exceeded limit: `time_limit_exceeded` once the

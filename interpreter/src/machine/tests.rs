@@ -632,3 +632,89 @@ fn copying_a_small_cyclic_term_stays_small() {
         vec!["a-b-a-b"]
     );
 }
+
+/// Every inline builtin ([`crate::machine::compile::Inline`]) answers as
+/// its call does: over all argument tuples drawn from a set of terms of
+/// every kind (unbound, atoms, small and big integers, floats, strings,
+/// compounds, lists, expressions), the answers of a body that runs it in
+/// place (followed by a second goal: a body of one goal is a call) and of a
+/// call of it built with `=..` (which the inline form does not reach) are
+/// the same list, bindings included, or the same error.
+#[test]
+fn inline_builtins_answer_as_their_calls_do() {
+    let ops: &[(&str, usize)] = &[
+        ("=", 2),
+        ("==", 2),
+        ("\\==", 2),
+        ("var", 1),
+        ("nonvar", 1),
+        ("atom", 1),
+        ("number", 1),
+        ("integer", 1),
+        ("float", 1),
+        ("atomic", 1),
+        ("compound", 1),
+        ("callable", 1),
+        ("is", 2),
+        ("<", 2),
+        (">", 2),
+        ("=<", 2),
+        (">=", 2),
+        ("=:=", 2),
+        ("=\\=", 2),
+        ("arg", 3),
+        ("functor", 3),
+    ];
+    let mut prog = String::from(
+        "vals([_, a, foo, [], 3, -1, 0, 2, 2.5, 100000000000000000000, \"s\", f(_), \
+         f(a, b), g(_, _, c), [1, 2], 1 + 2, 3 * 4 - 1, 7 // 0, 9223372036854775807 + 1, \
+         max(2, 5) mod 3, -(1)]).\n\
+         ok.\n\
+         outcome(G, As, R) :- catch(findall(As, G, R), error(E, _), R = error(E)).\n",
+    );
+    for (i, (op, n)) in ops.iter().enumerate() {
+        let vars: Vec<String> = (0..*n).map(|k| format!("A{k}")).collect();
+        let vs = vars.join(", ");
+        let q = crate::term::write::quoted_name(op);
+        prog.push_str(&format!(
+            "inl{i}({vs}) :- {q}({vs}), ok.\n\
+             nat{i}({vs}) :- G =.. [{q}, {vs}], call(G).\n"
+        ));
+    }
+    let mut m = machine(&prog);
+    let mut checked = 0;
+    for (i, (op, n)) in ops.iter().enumerate() {
+        // The body runs the builtin in place.
+        let p =
+            m.db.lookup(crate::term::Atom::new(&format!("inl{i}")), *n as u32);
+        let inline = p.is_some_and(|p| {
+            matches!(
+                p.clauses.load().first().map(|c| &c.body[0]),
+                Some(crate::machine::compile::Instr::Inline(..))
+            )
+        });
+        assert!(inline, "{op} is not inline");
+        let vars: Vec<String> = (0..*n).map(|k| format!("A{k}")).collect();
+        let vs = vars.join(", ");
+        let draws: Vec<String> = vars.iter().map(|v| format!("member({v}, Vs)")).collect();
+        let q = format!(
+            "vals(Vs), findall(x, ({}), L), length(L, N), \
+             forall(({}), (copy_term([{vs}], C), \
+             outcome(inl{i}({vs}), [{vs}], R1), C = [{vs2}], \
+             outcome(nat{i}({vs2}), [{vs2}], R2), \
+             (R1 =@= R2 -> true ; throw(differ({op}, [{vs}], R1, R2))))), X = N",
+            draws.join(", "),
+            draws.join(", "),
+            vs2 = (0..*n)
+                .map(|k| format!("B{k}"))
+                .collect::<Vec<_>>()
+                .join(", "),
+        );
+        let a = answers(&mut m, &q);
+        assert_eq!(a.len(), 1, "{op}: {a:?}");
+        let count: usize = a[0].parse().unwrap_or_else(|_| panic!("{op}: {a:?}"));
+        checked += count;
+    }
+    // 9 tests of one argument, 10 of two and 2 of three over 21 values.
+    assert_eq!(checked, 9 * 21 + 10 * 21 * 21 + 2 * 21 * 21 * 21);
+}
