@@ -34,10 +34,6 @@ impl Marks {
         self.bits[w] |= 1 << b;
         was
     }
-    #[inline]
-    fn is_set(&self, a: u32) -> bool {
-        self.bits[(a >> 6) as usize] & (1 << (a & 63)) != 0
-    }
     fn compute_ranks(&mut self) {
         let mut acc = 0u32;
         self.ranks = Vec::with_capacity(self.bits.len());
@@ -45,6 +41,23 @@ impl Marks {
             self.ranks.push(acc);
             acc += w.count_ones();
         }
+    }
+    /// The marked addresses in increasing order, a word of the bitmap at a
+    /// time: a run of 64 dead cells costs one test, so the passes over the
+    /// heap cost its live cells and a 64th of its length, not its length
+    /// (most of a heap is garbage when the collector runs).
+    fn marked(&self) -> impl Iterator<Item = u32> + '_ {
+        self.bits.iter().enumerate().flat_map(|(w, &word)| {
+            let mut bits = word;
+            std::iter::from_fn(move || {
+                if bits == 0 {
+                    return None;
+                }
+                let b = bits.trailing_zeros();
+                bits &= bits - 1;
+                Some(((w as u32) << 6) + b)
+            })
+        })
     }
     /// New address of old address `a` (also valid for `a == len`).
     #[inline]
@@ -153,10 +166,8 @@ impl Machine {
             _ => {}
         };
         if !big_live.is_empty() || !str_live.is_empty() {
-            for a in 0..len as u32 {
-                if marks.is_set(a) {
-                    note(self.heap.cells[a as usize], &mut big_live, &mut str_live);
-                }
+            for a in marks.marked() {
+                note(self.heap.cells[a as usize], &mut big_live, &mut str_live);
             }
         }
         for &c in &root_cells {
@@ -189,12 +200,10 @@ impl Machine {
         // Slide and update in one pass: new addresses depend on the marks
         // only, never on heap contents.
         let mut live = 0usize;
-        for a in 0..len {
-            if marks.is_set(a as u32) {
-                let c = fwd(self.heap.cells[a]);
-                self.heap.cells[live] = c;
-                live += 1;
-            }
+        for a in marks.marked() {
+            let c = fwd(self.heap.cells[a as usize]);
+            self.heap.cells[live] = c;
+            live += 1;
         }
         self.heap.cells.truncate(live);
         self.heap.retain_side(&big_live, &str_live);
