@@ -5,3 +5,7 @@
 loop :- loop.
 quick(X) :- member(X, [a, b, c]).
 stubborn :- repeat, catch(loop, _, true), fail.
+% Powers of millions of bits take a tenth of a second each, in one call:
+% the call after one polls the deadline, so the loop stops after its first
+% power, not 4,096 calls later (found by the run_program fuzz target).
+powers :- between(1, 1000, _), X is 9223372036854775807 ** 80000, X < 0.

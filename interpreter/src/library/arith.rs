@@ -55,7 +55,10 @@ impl Num {
     pub fn from_big(b: BigInt) -> Num {
         match b.to_i64() {
             Some(i) => Int(i),
-            None => Big(b),
+            None => {
+                BIG_BITS.set(BIG_BITS.get().saturating_add(b.bits()));
+                Big(b)
+            }
         }
     }
 
@@ -372,6 +375,18 @@ fn zero_div() -> PrologError {
     PrologError::evaluation_err("zero_divisor")
 }
 
+thread_local! {
+    /// The bits of the big integers this thread's evaluations have made
+    /// since [`take_big_bits`] was last asked: a measure of the work one
+    /// `is/2` did, which may be seconds for one call.
+    static BIG_BITS: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
+}
+
+/// The bits of big integers made since the last call (see [`BIG_BITS`]).
+pub fn take_big_bits() -> u64 {
+    BIG_BITS.replace(0)
+}
+
 /// Results too large to build (SWI raises a resource error on its stacks).
 fn memory() -> PrologError {
     PrologError::Resource(Atom::new("memory"))
@@ -423,7 +438,7 @@ fn chk(f: f64) -> PResult<f64> {
     }
 }
 
-/// Results of shifts and powers larger than this many bits are refused with
+/// Results of shifts larger than this many bits are refused with
 /// `resource_error(memory)` before they are computed (32 MiB per integer).
 const MAX_RESULT_BITS: u64 = 1 << 28;
 
@@ -432,7 +447,10 @@ const MAX_RESULT_BITS: u64 = 1 << 28;
 /// multiplication (Toom-3, no FFT) of two 2^26-bit factors takes minutes,
 /// in one native call that neither Ctrl-C nor a time limit can stop, so
 /// that `Y is X*X` in a loop would hang. At this size a product takes well
-/// under a second.
+/// under a second. Powers are bounded by the same size: their last steps
+/// are such products (`9223372036854775807 ** 266000`, 2^24 bits, takes
+/// 1.5 s; at the shifts' bound, 2^28 bits, a power ran for minutes, found by
+/// the `run_program` fuzz target).
 const MAX_PRODUCT_BITS: u64 = 1 << 24;
 
 // ---------------------------------------------------------------------------
@@ -1355,7 +1373,7 @@ fn power(x: Num, y: Num) -> PResult<Num> {
         Big(b) => b.bits(),
         Flt(_) => 0,
     };
-    if (xbits - 1).saturating_mul(u64::from(e)) > MAX_RESULT_BITS {
+    if (xbits - 1).saturating_mul(u64::from(e)) > MAX_PRODUCT_BITS {
         return Err(memory());
     }
     Ok(match x {

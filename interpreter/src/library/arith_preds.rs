@@ -174,8 +174,19 @@ fn is(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     let mut c = with_engine_rng(m);
     let r = arith::eval(&m.heap, args[1], &mut c);
     give_back(m, c);
+    after_big_work(m);
     let v = arith::num_to_cell(&mut m.heap, r?);
     Ok(m.unify(args[0], v))
+}
+
+/// Big integers of millions of bits take seconds to make, in one call:
+/// the next call then polls (Ctrl-C, `call_with_time_limit/2`) instead of
+/// 4,096 calls later (a loop of such powers under a time limit of 0.1 s
+/// ran for hours; found by the `run_program` fuzz target).
+fn after_big_work(m: &mut Machine) {
+    if arith::take_big_bits() > 1 << 20 {
+        m.poll_soon();
+    }
 }
 
 /// The six arithmetic comparisons (ISO 8.7), each an entry of the table
@@ -194,6 +205,7 @@ fn compare(m: &mut Machine, args: &[Cell], op: CmpOp) -> PResult<bool> {
     let mut c = with_engine_rng(m);
     let r = arith::arith_compare(&m.heap, args[0], args[1], op, &mut c);
     give_back(m, c);
+    after_big_work(m);
     r
 }
 

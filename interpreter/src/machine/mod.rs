@@ -1468,6 +1468,15 @@ impl Machine {
         self.cps.len()
     }
 
+    /// Make the next call poll (Ctrl-C, the deadline, memory): for a native
+    /// that has just done much work in one step (an integer of a million
+    /// bits), after which waiting for the usual 4,096 calls could mean
+    /// waiting hours.
+    #[inline]
+    pub fn poll_soon(&mut self) {
+        self.polls |= 0xfff;
+    }
+
     /// Periodic checks: interrupts, limits, memory, garbage collection.
     fn poll(&mut self) -> PResult<()> {
         if self.interrupt.swap(false, Ordering::Relaxed) {
