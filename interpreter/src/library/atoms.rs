@@ -1007,7 +1007,8 @@ fn atom_number(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
             Cell::Ref(_) => Err(PrologError::Instantiation),
             _ if n.is_number() => {
                 let t = number_text(m, n).unwrap_or_default();
-                Ok(m.unify(a, Cell::Atom(Atom::new(&t))))
+                let t = m.new_atom(&t)?;
+                Ok(m.unify(a, Cell::Atom(t)))
             }
             _ => Err(PrologError::type_err("number", n)),
         },
