@@ -55,6 +55,10 @@ type ClauseList = Arc<database::ClauseList>;
 /// garbage) spend 20 % of its time in the collector.
 const GC_MIN_CELLS: usize = 1 << 20;
 
+/// Heap growth (16 MiB) that makes the next call poll whatever the count of
+/// calls (see `Machine::poll_due`).
+const POLL_HEAP_CELLS: usize = 1 << 20;
+
 /// The bytes of strings and big integers below which no collection is made
 /// for their sake.
 const GC_MIN_SIDE_BYTES: u64 = 64 << 20;
@@ -226,6 +230,8 @@ pub struct Machine {
     /// A collection is due once the strings and big integers take this
     /// many bytes (twice what the last collection left, or more).
     gc_side_threshold: u64,
+    /// The heap height past which the next call polls.
+    poll_heap_at: usize,
     catch_exit: Arc<Clause>,
     /// Cells that code outside the solver (the toplevel, the loader, tests)
     /// holds across a query: the collector keeps them alive and updates
@@ -282,6 +288,7 @@ impl Machine {
             ext: FxHashMap::default(),
             gc_threshold: GC_MIN_CELLS,
             gc_side_threshold: GC_MIN_SIDE_BYTES,
+            poll_heap_at: POLL_HEAP_CELLS,
             catch_exit,
             roots: Vec::new(),
             gc_reclaimed: 0,
@@ -1169,7 +1176,7 @@ impl Machine {
                 // Chain rules and meta-calls arrive here: poll as a call
                 // instruction does (Ctrl-C, garbage collection, limits).
                 self.polls = self.polls.wrapping_add(1);
-                if self.polls & 0xfff == 0 {
+                if self.poll_due() {
                     // The pending call's arguments are in the registers,
                     // which the collector treats as roots.
                     self.poll()?;
@@ -1273,7 +1280,7 @@ impl Machine {
                     // The poll comes after: the collector moves the frame's
                     // variables, read above.
                     self.polls = self.polls.wrapping_add(1);
-                    if self.polls & 0xfff == 0 {
+                    if self.poll_due() {
                         self.poll()?;
                     }
                     if ok {
@@ -1324,7 +1331,7 @@ impl Machine {
             }
         };
         self.polls = self.polls.wrapping_add(1);
-        if self.polls & 0xfff == 0 {
+        if self.poll_due() {
             self.poll()?;
         }
         Ok(self.dispatch(p, next)? || self.backtrack()?)
@@ -1477,6 +1484,16 @@ impl Machine {
         self.polls |= 0xfff;
     }
 
+    /// Is a poll due at this call: every 4,096 calls, or once the heap has
+    /// grown by [`POLL_HEAP_CELLS`] since the last poll. A native can build
+    /// tens of megabytes in one call (a copy of a term that shares its
+    /// subterms, unrolled), and a few calls of it would pass any stack limit
+    /// long before the 4,096th call checked it.
+    #[inline(always)]
+    fn poll_due(&self) -> bool {
+        self.polls & 0xfff == 0 || self.heap.cells.len() > self.poll_heap_at
+    }
+
     /// Periodic checks: interrupts, limits, memory, garbage collection.
     fn poll(&mut self) -> PResult<()> {
         if self.interrupt.swap(false, Ordering::Relaxed) {
@@ -1502,6 +1519,7 @@ impl Machine {
                 return Err(PrologError::Resource(Atom::new("memory")));
             }
         }
+        self.poll_heap_at = self.heap.cells.len() + POLL_HEAP_CELLS;
         Ok(())
     }
 
@@ -1780,6 +1798,7 @@ impl Machine {
             self.argstack.clear();
             self.frames.clear();
             self.heap.clear();
+            self.poll_heap_at = POLL_HEAP_CELLS;
             self.hb = 0;
             // Bags an exception abandoned: their carried handles are
             // dropped (the trail above has been undone already).
