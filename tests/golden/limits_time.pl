@@ -9,3 +9,7 @@ stubborn :- repeat, catch(loop, _, true), fail.
 % the call after one polls the deadline, so the loop stops after its first
 % power, not 4,096 calls later (found by the run_program fuzz target).
 powers :- between(1, 1000, _), X is 9223372036854775807 ** 80000, X < 0.
+% An expression that shares its subterms (X-X nested forty deep) is small
+% but evaluates in 2^40 steps, in one call of is/2: the evaluation reads the
+% deadline every million steps (found by the run_program fuzz target).
+dag(X) :- (tab(min(X, 1000)) ; reverse(X, X)), dag(-(X, X)), dag(X).

@@ -245,8 +245,43 @@ pub struct ArithCtx {
     pub cputime: fn() -> f64,
     /// Wall time in whole seconds since the Unix epoch, for `realtime`.
     pub realtime: fn() -> i64,
+    /// The engine's Ctrl-C flag and deadline, which a long evaluation reads
+    /// every million steps: an expression that shares its subterms
+    /// (`X = Y-Y` nested forty times) is small but evaluates in 2^40 steps.
+    pub interrupt: Option<Arc<std::sync::atomic::AtomicBool>>,
+    /// See `interrupt`.
+    pub deadline: Option<std::time::Instant>,
+    /// Why the last evaluation stopped early, if it did (its error is then
+    /// a placeholder: the caller raises what the engine raises for it).
+    pub stopped: Option<Stop>,
     tasks: Vec<Task>,
     vals: Vec<Num>,
+}
+
+/// Why an evaluation stopped before its end.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stop {
+    /// Ctrl-C.
+    Interrupt,
+    /// The deadline of `call_with_time_limit/2` passed.
+    Deadline,
+}
+
+impl ArithCtx {
+    /// Has Ctrl-C been pressed or the deadline passed?
+    fn stop_now(&self) -> Option<Stop> {
+        if self
+            .interrupt
+            .as_ref()
+            .is_some_and(|i| i.load(std::sync::atomic::Ordering::Relaxed))
+        {
+            return Some(Stop::Interrupt);
+        }
+        match self.deadline {
+            Some(d) if std::time::Instant::now() >= d => Some(Stop::Deadline),
+            _ => None,
+        }
+    }
 }
 
 impl Default for ArithCtx {
@@ -262,6 +297,9 @@ impl Default for ArithCtx {
             iso: false,
             cputime: process_cputime,
             realtime: unix_seconds,
+            interrupt: None,
+            deadline: None,
+            stopped: None,
             tasks: Vec::new(),
             vals: Vec::new(),
         }
@@ -740,7 +778,15 @@ fn run(
     vals: &mut Vec<Num>,
 ) -> PResult<Num> {
     tasks.push(Task::Eval(root));
+    let mut steps = 0u32;
     while let Some(task) = tasks.pop() {
+        steps = steps.wrapping_add(1);
+        if steps & 0xfffff == 0 {
+            if let Some(s) = ctx.stop_now() {
+                ctx.stopped = Some(s);
+                return Err(PrologError::Instantiation);
+            }
+        }
         match task {
             Task::Eval(c) => match heap.deref(c) {
                 Cell::Int(i) => vals.push(Int(i)),

@@ -9,7 +9,7 @@
 
 use super::arith::{self, ArithCtx, CmpOp, Rng};
 use crate::machine::database::{Builtin, NativeFn::Det};
-use crate::machine::error::PResult;
+use crate::machine::error::{PResult, PrologError};
 use crate::machine::Machine;
 use crate::term::{atoms, Atom, Cell, Store};
 use std::sync::OnceLock;
@@ -25,7 +25,31 @@ fn ctx(m: &mut Machine) -> &mut ArithCtx {
 fn with_engine_rng(m: &mut Machine) -> ArithCtx {
     let mut c = std::mem::take(ctx(m));
     std::mem::swap(&mut c.rng, m.ext::<Rng>());
+    if c.interrupt.is_none() {
+        c.interrupt = Some(m.interrupt.clone());
+    }
+    c.deadline = m.deadline();
+    c.stopped = None;
     c
+}
+
+/// What the engine raises for an evaluation that stopped early (see
+/// `ArithCtx::interrupt`): Ctrl-C's abort, or the exceeded time limit, as
+/// the next call would have raised them.
+fn stopped(m: &mut Machine, s: arith::Stop) -> PrologError {
+    match s {
+        arith::Stop::Interrupt => {
+            m.interrupt
+                .store(false, std::sync::atomic::Ordering::Relaxed);
+            PrologError::Thrown(crate::term::FlatTerm::atomic(Cell::Atom(Atom::new(
+                "$aborted",
+            ))))
+        }
+        arith::Stop::Deadline => {
+            m.check_deadline();
+            m.limit_exceeded()
+        }
+    }
 }
 
 /// Put the generator and the context back.
@@ -173,7 +197,11 @@ fn is(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
     }
     let mut c = with_engine_rng(m);
     let r = arith::eval(&m.heap, args[1], &mut c);
+    let stop = c.stopped.take();
     give_back(m, c);
+    if let Some(s) = stop {
+        return Err(stopped(m, s));
+    }
     after_big_work(m);
     let v = arith::num_to_cell(&mut m.heap, r?);
     Ok(m.unify(args[0], v))
@@ -204,7 +232,11 @@ fn compare(m: &mut Machine, args: &[Cell], op: CmpOp) -> PResult<bool> {
     }
     let mut c = with_engine_rng(m);
     let r = arith::arith_compare(&m.heap, args[0], args[1], op, &mut c);
+    let stop = c.stopped.take();
     give_back(m, c);
+    if let Some(s) = stop {
+        return Err(stopped(m, s));
+    }
     after_big_work(m);
     r
 }

@@ -718,3 +718,29 @@ fn inline_builtins_answer_as_their_calls_do() {
     // 9 tests of one argument, 10 of two and 2 of three over 21 values.
     assert_eq!(checked, 9 * 21 + 10 * 21 * 21 + 2 * 21 * 21 * 21);
 }
+
+/// An evaluation of an expression that shares its subterms runs in steps
+/// exponential in its size (`T = X-X` nested sixty times: 2^60 steps, in
+/// one call of `is/2`); Ctrl-C stops it within a million steps (found by
+/// the `run_program` fuzz target, where a time limit did not stop it).
+#[test]
+fn ctrl_c_stops_a_long_evaluation() {
+    let mut m = machine(
+        "deep(0, X, X) :- !.\n\
+         deep(N, X, Y) :- N1 is N - 1, deep(N1, X - X, Y).\n",
+    );
+    let flag = m.interrupt.clone();
+    let presser = std::thread::spawn(move || {
+        std::thread::sleep(std::time::Duration::from_millis(200));
+        flag.store(true, std::sync::atomic::Ordering::Relaxed);
+    });
+    let started = std::time::Instant::now();
+    let a = answers(&mut m, "deep(60, 1, T), X is min(T, 2)");
+    presser.join().expect("the presser thread ends");
+    assert!(
+        started.elapsed() < std::time::Duration::from_secs(20),
+        "{a:?}"
+    );
+    assert_eq!(a.len(), 1, "{a:?}");
+    assert!(a[0].starts_with("error"), "{a:?}");
+}
