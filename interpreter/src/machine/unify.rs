@@ -33,7 +33,7 @@ impl Machine {
 
     fn unify_slow(&mut self, stack: &mut Vec<(Cell, Cell)>, a: Cell, b: Cell) -> bool {
         let mut seen: Option<FxHashSet<(u32, u32)>> = None;
-        let mut visited = 0usize;
+        let mut visited = (0usize, (u32::MAX, u32::MAX));
         stack.push((a, b));
         while let Some((a, b)) = stack.pop() {
             let a = self.heap.deref(a);
@@ -153,16 +153,33 @@ impl Machine {
     }
 
     /// `false` when the pair was seen before (already being unified).
+    /// Should the compound pair `(x, y)` be unified, or was it met before
+    /// (co-inductively unified already)? Pairs are remembered past a budget,
+    /// or at once when the pair of Brent's mark comes round again (the
+    /// pair met at the last power-of-two step): two small cyclic terms
+    /// (`X = X-X` against itself) go round their cycle a few times, not
+    /// 2^20 times, which made each such call take 50 ms (found by the
+    /// `run_program` fuzz target).
     fn cycle_check(
         &self,
         seen: &mut Option<FxHashSet<(u32, u32)>>,
-        visited: &mut usize,
+        visited: &mut (usize, (u32, u32)),
         x: u32,
         y: u32,
     ) -> bool {
-        *visited += 1;
-        if *visited < CYCLE_BUDGET {
-            return true;
+        let (count, mark) = visited;
+        *count += 1;
+        if seen.is_none() {
+            if *mark == (x, y) {
+                *seen = Some(FxHashSet::default());
+            } else {
+                if count.is_power_of_two() {
+                    *mark = (x, y);
+                }
+                if *count < CYCLE_BUDGET {
+                    return true;
+                }
+            }
         }
         seen.get_or_insert_with(FxHashSet::default).insert((x, y))
     }
@@ -570,4 +587,32 @@ pub fn compare<S: Store>(s: &S, a: Cell, b: Cell) -> Ordering {
         }
     }
     Ordering::Equal
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::machine::database::Database;
+    use std::sync::Arc;
+
+    /// Going round a small cycle of compound pairs, the check answers
+    /// "met before" within a few rounds (Brent's mark), not after the
+    /// 2^20-pair budget.
+    #[test]
+    fn a_small_cycle_of_pairs_is_remembered_within_a_few_rounds() {
+        let m = Machine::new(Arc::new(Database::new()));
+        let mut seen = None;
+        let mut visited = (0usize, (u32::MAX, u32::MAX));
+        let cycle = [(10, 20), (11, 21), (12, 22)];
+        let mut steps = 0;
+        while cycle
+            .iter()
+            .all(|&(x, y)| m.cycle_check(&mut seen, &mut visited, x, y))
+        {
+            steps += 1;
+            assert!(steps < 16, "still not remembered after {steps} rounds");
+        }
+        // Pairs never met before are still unified.
+        assert!(m.cycle_check(&mut seen, &mut visited, 30, 40));
+    }
 }
