@@ -1176,14 +1176,14 @@ impl Machine {
                 // Chain rules and meta-calls arrive here: poll as a call
                 // instruction does (Ctrl-C, garbage collection, limits).
                 self.polls = self.polls.wrapping_add(1);
-                if self.poll_due() {
+                // SAFETY: predicates live as long as the database.
+                let p = unsafe { &*p };
+                if self.poll_due() && !limit_exempt(p.name) {
                     // The pending call's arguments are in the registers,
                     // which the collector treats as roots.
                     self.poll()?;
                 }
                 let next = self.next;
-                // SAFETY: predicates live as long as the database.
-                let p = unsafe { &*p };
                 if !self.dispatch(p, next)? && !self.backtrack()? {
                     return Ok(false);
                 }
@@ -1331,7 +1331,10 @@ impl Machine {
             }
         };
         self.polls = self.polls.wrapping_add(1);
-        if self.poll_due() {
+        // Not before a native that puts an outer limit back: an error from
+        // the poll (memory, Ctrl-C) would leave the inner limit in force.
+        // The next call polls instead.
+        if self.poll_due() && !limit_exempt(p.name) {
             self.poll()?;
         }
         Ok(self.dispatch(p, next)? || self.backtrack()?)
