@@ -1533,7 +1533,7 @@ impl Machine {
     /// `resource_error(memory)`. (A program that quotes a term into an atom
     /// and recurses on it doubles the table at each level.)
     pub fn new_atom(&self, s: &str) -> PResult<Atom> {
-        Atom::new_within(s, self.stack_limit())
+        Atom::new_within(s, || self.stack_limit())
             .ok_or_else(|| PrologError::Resource(Atom::new("memory")))
     }
 

@@ -112,7 +112,7 @@ thread_local! {
 impl Atom {
     /// Intern `s`.
     pub fn new(s: &str) -> Atom {
-        match Atom::new_within(s, u64::MAX) {
+        match Atom::new_within(s, || u64::MAX) {
             Some(a) => a,
             // Not reached: no table is past `u64::MAX` bytes.
             None => Atom(0),
@@ -120,9 +120,10 @@ impl Atom {
     }
 
     /// Intern `s`, unless it is new and the table would then hold more
-    /// than `limit` bytes ([`text_bytes`]). A name already interned is
-    /// always found.
-    pub fn new_within(s: &str, limit: u64) -> Option<Atom> {
+    /// than `limit()` bytes ([`text_bytes`]). A name already interned is
+    /// always found, without asking for the limit (an engine reads it
+    /// from its flags, under a lock).
+    pub fn new_within(s: &str, limit: impl FnOnce() -> u64) -> Option<Atom> {
         if let Some(i) = KNOWN.with_borrow(|k| k.get(s).copied()) {
             return Some(Atom(i));
         }
@@ -134,7 +135,7 @@ impl Atom {
                 // Checked under the lock: another thread may have
                 // interned it (or filled the table) meanwhile.
                 if !t.index.contains_key(s)
-                    && text_bytes().saturating_add(atom_cost(s.len())) > limit
+                    && text_bytes().saturating_add(atom_cost(s.len())) > limit()
                 {
                     return None;
                 }
