@@ -462,18 +462,34 @@ impl Machine {
     /// clause's variables are the frame's (`base + n`); without, they are the
     /// head-unification slots.
     fn build(&mut self, cl: &Clause, t: Cell, base: Option<u32>) -> Cell {
+        match base {
+            Some(b) => self.build_in::<true>(cl, t, b),
+            None => self.build_in::<false>(cl, t, 0),
+        }
+    }
+
+    /// [`Machine::build`], its variables in the frame at `vars` (`FRAME`) or
+    /// in the slots: two copies of the builder, so that the choice is not
+    /// made again at every cell.
+    fn build_in<const FRAME: bool>(&mut self, cl: &Clause, t: Cell, vars: u32) -> Cell {
         match t {
-            Cell::Ref(n) => self.var_of(n, base),
+            Cell::Ref(n) => {
+                if FRAME {
+                    self.heap.deref(Cell::Ref(vars + n))
+                } else {
+                    self.var_of(n, None)
+                }
+            }
             Cell::Cmp(_) | Cell::Lst(_) => {
                 // Nested compounds are queued on `self.work` above `mark`
                 // and filled in once their parent block is allocated.
                 let mark = self.work.len();
-                let root = self.build_block(cl, t, base);
+                let root = self.build_block::<FRAME>(cl, t, vars);
                 while self.work.len() > mark {
                     let Some((dst, tc)) = self.work.pop() else {
                         break;
                     };
-                    let v = self.build_block(cl, tc, base);
+                    let v = self.build_block::<FRAME>(cl, tc, vars);
                     self.heap.cells[dst as usize] = v;
                 }
                 root
@@ -492,7 +508,7 @@ impl Machine {
         match t {
             Cell::Ref(n) => self.heap.deref(Cell::Ref(vars + n)),
             Cell::Atom(_) | Cell::Int(_) | Cell::Flt(_) => t,
-            _ => self.build(cl, t, Some(vars)),
+            _ => self.build_in::<true>(cl, t, vars),
         }
     }
 
@@ -520,50 +536,68 @@ impl Machine {
         }
     }
 
-    /// Allocate one compound block for template `t`; queue nested compounds
-    /// on `self.work`. Cells are pushed in order, so the block stays
-    /// contiguous; a first-seen head variable inside it becomes the argument
-    /// cell itself.
-    #[inline]
-    fn build_block(&mut self, cl: &Clause, t: Cell, base: Option<u32>) -> Cell {
-        let (start, n, out) = match t {
+    /// Allocate one compound block for template `t` (a `Cmp` or `Lst`
+    /// cell); queue nested compounds on `self.work`. The block is
+    /// contiguous; a first-seen head variable inside it becomes the
+    /// argument cell itself. Its cells are written after one reservation
+    /// (a block is a few cells, and a checked push for each was most of
+    /// the cost of building `times10`'s products).
+    #[inline(always)]
+    fn build_block<const FRAME: bool>(&mut self, cl: &Clause, t: Cell, vars: u32) -> Cell {
+        let at = self.heap.cells.len();
+        let (start, n, out, header) = match t {
             Cell::Cmp(i) => {
-                let h = self.heap.push(cl.cells[i as usize]);
-                let n = match cl.cells[i as usize] {
+                let h = cl.template_cell(i);
+                let n = match h {
                     Cell::Fun(_, n) => n,
                     _ => 0,
                 };
-                (i + 1, n, Cell::Cmp(h))
+                (i + 1, n, Cell::Cmp(at as u32), Some(h))
             }
-            Cell::Lst(i) => (i, 2, Cell::Lst(self.heap.len() as u32)),
-            other => return self.build(cl, other, base),
+            Cell::Lst(i) => (i, 2, Cell::Lst(at as u32), None),
+            other => return self.build_in::<FRAME>(cl, other, vars),
         };
-        self.heap.cells.reserve(n as usize);
+        let total = n as usize + header.is_some() as usize;
+        self.heap.cells.reserve(total);
+        let mut d = at;
+        let cells = self.heap.cells.as_mut_ptr();
+        if let Some(h) = header {
+            // SAFETY: `total` cells were reserved above at `at`.
+            unsafe { cells.add(d).write(h) };
+            d += 1;
+        }
         for k in 0..n {
             let tc = cl.template_cell(start + k);
-            let d = self.heap.cells.len() as u32;
             let v = match tc {
-                Cell::Ref(m) => match base {
-                    Some(b) => self.heap.deref(Cell::Ref(b + m)),
-                    None => {
-                        let s = self.slots[m as usize];
+                Cell::Ref(m) => {
+                    if FRAME {
+                        // A frame's variables lie below `at`.
+                        self.heap.deref(Cell::Ref(vars + m))
+                    } else {
+                        let s = self.slot(m);
                         if is_unset(s) {
-                            self.slots[m as usize] = Cell::Ref(d);
-                            Cell::Ref(d)
+                            self.set_slot(m, Cell::Ref(d as u32));
+                            Cell::Ref(d as u32)
                         } else {
                             s
                         }
                     }
-                },
+                }
                 Cell::Cmp(_) | Cell::Lst(_) => {
-                    self.work.push((d, tc));
+                    self.work.push((d as u32, tc));
                     Cell::Atom(atoms::NIL)
                 }
                 Cell::Big(_) | Cell::Str(_) => self.build_leaf(cl, tc),
                 other => other,
             };
-            self.heap.cells.push(v);
+            // SAFETY: as above; nothing between the reservation and here
+            // pushes heap cells (the side tables and the work stack are
+            // other vectors), and `deref` reads only cells below `at`.
+            unsafe { cells.add(d).write(v) };
+            d += 1;
         }
+        // SAFETY: the cells up to `d` were written above.
+        unsafe { self.heap.cells.set_len(d) };
         out
     }
 
@@ -1348,25 +1382,29 @@ impl Machine {
     fn inline(&mut self, op: Inline, cl: &Clause, base: u32, vars: u32) -> Option<bool> {
         use crate::library::arith_preds::fast_eval;
         let a = self.frame_arg(cl, cl.template_cell(base), vars);
-        let arg = |m: &mut Machine, k: u32| m.frame_arg(cl, cl.template_cell(base + k), vars);
+        // A function, not a closure: the closure was not inlined.
+        #[inline(always)]
+        fn arg(m: &mut Machine, cl: &Clause, at: u32, vars: u32) -> Cell {
+            m.frame_arg(cl, cl.template_cell(at), vars)
+        }
         Some(match op {
             Inline::Unify => {
-                let b = arg(self, 1);
+                let b = arg(self, cl, base + 1, vars);
                 self.unify(a, b)
             }
             Inline::Same | Inline::NotSame => {
-                let b = arg(self, 1);
+                let b = arg(self, cl, base + 1, vars);
                 (unify::compare(&self.heap, a, b) == std::cmp::Ordering::Equal)
                     == (op == Inline::Same)
             }
             Inline::Is => {
-                let e = arg(self, 1);
+                let e = arg(self, cl, base + 1, vars);
                 let v = fast_eval(self, e)?;
                 self.unify(a, Cell::Int(v))
             }
             Inline::Lt | Inline::Gt | Inline::Le | Inline::Ge | Inline::ArEq | Inline::ArNe => {
                 let x = fast_eval(self, a)?;
-                let e = arg(self, 1);
+                let e = arg(self, cl, base + 1, vars);
                 let y = fast_eval(self, e)?;
                 match op {
                     Inline::Lt => x < y,
@@ -1381,7 +1419,7 @@ impl Machine {
                 let Cell::Int(i) = self.heap.deref(a) else {
                     return None;
                 };
-                let t = arg(self, 1);
+                let t = arg(self, cl, base + 1, vars);
                 let t = self.heap.deref(t);
                 let (_, arity, first) = match t {
                     Cell::Cmp(_) | Cell::Lst(_) => self.heap.functor_of(t)?,
@@ -1391,7 +1429,7 @@ impl Machine {
                     return None;
                 }
                 let x = self.heap.cell(first + i as u32 - 1);
-                let out = arg(self, 2);
+                let out = arg(self, cl, base + 2, vars);
                 self.unify(x, out)
             }
             Inline::Functor => {
@@ -1403,8 +1441,8 @@ impl Machine {
                     Some((f, n, _)) => (Cell::Atom(f), n as i64),
                     None => (t, 0),
                 };
-                let n = arg(self, 1);
-                let k = arg(self, 2);
+                let n = arg(self, cl, base + 1, vars);
+                let k = arg(self, cl, base + 2, vars);
                 self.unify(n, name) && self.unify(k, Cell::Int(arity))
             }
             _ => op.test(self.heap.deref(a)),

@@ -744,3 +744,33 @@ fn ctrl_c_stops_a_long_evaluation() {
     assert_eq!(a.len(), 1, "{a:?}");
     assert!(a[0].starts_with("error"), "{a:?}");
 }
+
+/// Structures unify argument by argument without the general walk until an
+/// argument needs it (`Machine::unify`'s fast path): the walk must take
+/// over at any argument, with the rest after it, and a clash at any
+/// argument must fail the whole. Each case puts the nested argument, or the
+/// clash, at another position. `u/2` unifies in its body, so that no
+/// compiled head takes the terms apart first.
+#[test]
+fn structures_unify_whichever_argument_needs_the_walk() {
+    let mut m = machine("u(A, B) :- A = B.");
+    for (q, want) in [
+        ("u(f(g(b), Y, c), f(g(Z), d, c)), X = Z-Y", Some("b-d")),
+        ("u(f(a, g(Z), Y), f(a, g(b), c)), X = Z-Y", Some("b-c")),
+        (
+            "u(f(a, Y, g(Z, W)), f(a, b, g(c, [Y]))), X = Z-W",
+            Some("c-[b]"),
+        ),
+        ("u(f(V, h(V)), f(g(Y), h(g(1)))), X = V-Y", Some("g(1)-1")),
+        ("T = f(T, a), S = f(S, a), u(T, S), X = ok", Some("ok")),
+        ("u(f(a, g(_), c), f(a, g(_), d))", None),
+        ("u(f(a, g(_), c), f(b, g(_), c))", None),
+        ("u(f(g(1), h(2)), f(g(1), h(3)))", None),
+        ("u(f(Y, g(Y)), f(1, g(2)))", None),
+        ("u(f(a, b), g(a, b))", None),
+        ("u(f(a, b), f(a, b, c))", None),
+    ] {
+        let want: Vec<String> = want.into_iter().map(String::from).collect();
+        assert_eq!(answers(&mut m, q), want, "{q}");
+    }
+}

@@ -21,9 +21,65 @@ impl Machine {
     /// Unify two heap terms, binding (and trailing) variables.
     pub fn unify(&mut self, a: Cell, b: Cell) -> bool {
         // Fast path: a variable or two atomic cells need no stack.
-        if let Some(r) = self.unify_leaf(a, b) {
+        let a = self.heap.deref(a);
+        let b = self.heap.deref(b);
+        if let Some(r) = self.unify_leaf_derefed(a, b) {
             return r;
         }
+        // Two structures whose arguments are all variables or small
+        // constants (`zebra`'s houses, most heads' records) need no stack
+        // either: the first argument that does goes to the general walk
+        // with the rest.
+        if let (Cell::Cmp(x), Cell::Cmp(y)) = (a, b) {
+            if x == y {
+                return true;
+            }
+            let fx = self.heap.cells[x as usize];
+            if fx != self.heap.cells[y as usize] {
+                return false;
+            }
+            let n = match fx {
+                Cell::Fun(_, n) => n,
+                _ => 0,
+            };
+            for k in 1..=n {
+                let p = self.heap.cells[(x + k) as usize];
+                let q = self.heap.cells[(y + k) as usize];
+                match self.unify_leaf(p, q) {
+                    Some(true) => {}
+                    Some(false) => return false,
+                    None => return self.unify_args(x, y, k, n),
+                }
+            }
+            return true;
+        }
+        self.unify_general(a, b)
+    }
+
+    /// Arguments `k..=n` of the structures at `x` and `y`, by the general
+    /// walk.
+    #[inline(never)]
+    fn unify_args(&mut self, x: u32, y: u32, k: u32, n: u32) -> bool {
+        let mut stack = std::mem::take(&mut self.ustack);
+        stack.clear();
+        for j in (k + 1..=n).rev() {
+            stack.push((
+                self.heap.cells[(x + j) as usize],
+                self.heap.cells[(y + j) as usize],
+            ));
+        }
+        let (p, q) = (
+            self.heap.cells[(x + k) as usize],
+            self.heap.cells[(y + k) as usize],
+        );
+        let r = self.unify_slow(&mut stack, p, q);
+        self.ustack = stack;
+        r
+    }
+
+    /// Any two terms, by the general walk.
+    #[inline(never)]
+    fn unify_general(&mut self, a: Cell, b: Cell) -> bool {
         let mut stack = std::mem::take(&mut self.ustack);
         stack.clear();
         let r = self.unify_slow(&mut stack, a, b);
@@ -128,6 +184,12 @@ impl Machine {
     fn unify_leaf(&mut self, p: Cell, q: Cell) -> Option<bool> {
         let p = self.heap.deref(p);
         let q = self.heap.deref(q);
+        self.unify_leaf_derefed(p, q)
+    }
+
+    /// [`Machine::unify_leaf`] of two dereferenced cells.
+    #[inline(always)]
+    fn unify_leaf_derefed(&mut self, p: Cell, q: Cell) -> Option<bool> {
         match (p, q) {
             (Cell::Ref(x), Cell::Ref(y)) => {
                 if x < y {
