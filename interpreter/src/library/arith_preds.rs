@@ -8,9 +8,10 @@
 //! (and any overflow) goes to the full evaluator.
 
 use super::arith::{self, ArithCtx, CmpOp, Rng};
+use crate::machine::compile::Clause;
 use crate::machine::database::{Builtin, NativeFn::Det};
 use crate::machine::error::{PResult, PrologError};
-use crate::machine::Machine;
+use crate::machine::{is_unset, Machine};
 use crate::term::{atoms, Atom, Cell, Store};
 use std::sync::OnceLock;
 
@@ -121,72 +122,166 @@ fn fast_eval_at(m: &Machine, t: Cell, depth: u32) -> Option<i64> {
     let t = m.deref(t);
     match t {
         Cell::Int(i) => Some(i),
-        Cell::Cmp(a) if depth > 0 => {
-            match m.heap.cell(a) {
-                Cell::Fun(f, 2) => {
-                    let x = operand(m, m.heap.cell(a + 1), depth - 1)?;
-                    let y = operand(m, m.heap.cell(a + 2), depth - 1)?;
-                    // The three commonest first, by the engine's own atoms;
-                    // the table only for the rest.
-                    if f == atoms::PLUS {
-                        return x.checked_add(y);
-                    } else if f == atoms::MINUS {
-                        return x.checked_sub(y);
-                    } else if f == atoms::STAR {
-                        return x.checked_mul(y);
-                    }
-                    let ops = fast_ops();
-                    if f == ops.int_div {
-                        x.checked_div(y)
-                    } else if f == ops.modulo {
-                        let r = x.checked_rem(y)?;
-                        Some(if r != 0 && (r < 0) != (y < 0) {
-                            r + y
-                        } else {
-                            r
-                        })
-                    } else if f == ops.rem {
-                        x.checked_rem(y)
-                    } else if f == ops.shr {
-                        match y {
-                            0..=63 => Some(x >> y),
-                            64.. => Some(if x < 0 { -1 } else { 0 }),
-                            _ => None,
-                        }
-                    } else if f == ops.shl {
-                        match y {
-                            0..=62 => {
-                                let r = x << y;
-                                (r >> y == x).then_some(r)
-                            }
-                            _ => None,
-                        }
-                    } else if f == ops.and {
-                        Some(x & y)
-                    } else if f == ops.or {
-                        Some(x | y)
-                    } else if f == ops.min {
-                        Some(x.min(y))
-                    } else if f == ops.max {
-                        Some(x.max(y))
-                    } else {
-                        None
-                    }
-                }
-                Cell::Fun(f, 1) => {
-                    let x = operand(m, m.heap.cell(a + 1), depth - 1)?;
-                    if f == atoms::MINUS {
-                        x.checked_neg()
-                    } else if f == fast_ops().abs {
-                        x.checked_abs()
-                    } else {
-                        None
-                    }
-                }
-                _ => None,
+        Cell::Cmp(a) if depth > 0 => match m.heap.cell(a) {
+            Cell::Fun(f, 2) => {
+                let x = operand(m, m.heap.cell(a + 1), depth - 1)?;
+                let y = operand(m, m.heap.cell(a + 2), depth - 1)?;
+                binary(f, x, y)
             }
+            Cell::Fun(f, 1) => unary(f, operand(m, m.heap.cell(a + 1), depth - 1)?),
+            _ => None,
+        },
+        _ => None,
+    }
+}
+
+/// An expression of a clause's body, evaluated as [`fast_eval`] does but
+/// straight from the clause's template (`cl`, template cell `t`), its
+/// variables the frame's at `vars`: `N1 is N - 1` needs no `N - 1` built
+/// on the heap first (building it was a fifth of a counting loop's
+/// instructions). A variable's value is read through the frame and
+/// evaluated as a heap term.
+///
+/// The commonest shapes, a number, a variable, and an operator over two of
+/// those (`N - 1`, `X + Y`), are evaluated here without the recursive walk,
+/// whose calls cost more than the arithmetic.
+///
+/// With `FRAME` false the variables are the head's slots instead
+/// (`Machine::enter_clause` running a body's inline prefix); a slot not
+/// yet set is an unbound variable, which the fast path leaves to the
+/// builtin.
+#[inline(always)]
+pub(crate) fn fast_eval_template<const FRAME: bool>(
+    m: &Machine,
+    cl: &Clause,
+    t: Cell,
+    vars: u32,
+) -> Option<i64> {
+    // A number or a variable bound to a small integer.
+    let simple = |c: Cell| match c {
+        Cell::Int(i) => Some(i),
+        Cell::Ref(n) => match m.deref(variable::<FRAME>(m, n, vars)?) {
+            Cell::Int(i) => Some(i),
+            _ => None,
+        },
+        _ => None,
+    };
+    match t {
+        Cell::Int(i) => Some(i),
+        Cell::Ref(n) => operand(m, variable::<FRAME>(m, n, vars)?, FAST_DEPTH),
+        Cell::Cmp(a) => {
+            if let Cell::Fun(f, 2) = cl.template_cell(a) {
+                if let (Some(x), Some(y)) = (
+                    simple(cl.template_cell(a + 1)),
+                    simple(cl.template_cell(a + 2)),
+                ) {
+                    return binary(f, x, y);
+                }
+            }
+            template_operand::<FRAME>(m, cl, t, vars, FAST_DEPTH)
         }
         _ => None,
+    }
+}
+
+/// Variable `n` of the clause: the frame's cell, or the slot's value
+/// (`None` for a slot not set yet).
+#[inline(always)]
+fn variable<const FRAME: bool>(m: &Machine, n: u32, vars: u32) -> Option<Cell> {
+    if FRAME {
+        Some(Cell::Ref(vars + n))
+    } else {
+        let s = m.slot(n);
+        (!is_unset(s)).then_some(s)
+    }
+}
+
+fn template_operand<const FRAME: bool>(
+    m: &Machine,
+    cl: &Clause,
+    t: Cell,
+    vars: u32,
+    depth: u32,
+) -> Option<i64> {
+    let down = |c: Cell| template_operand::<FRAME>(m, cl, c, vars, depth - 1);
+    match t {
+        Cell::Int(i) => Some(i),
+        Cell::Ref(n) => operand(m, variable::<FRAME>(m, n, vars)?, depth),
+        Cell::Cmp(a) if depth > 0 => match cl.template_cell(a) {
+            Cell::Fun(f, 2) => {
+                let x = down(cl.template_cell(a + 1))?;
+                let y = down(cl.template_cell(a + 2))?;
+                binary(f, x, y)
+            }
+            Cell::Fun(f, 1) => unary(f, down(cl.template_cell(a + 1))?),
+            _ => None,
+        },
+        _ => None,
+    }
+}
+
+/// A binary operator of the fast path over small integers; `None` for an
+/// operator it does not know, an overflow, a zero divisor or a shift out
+/// of range.
+#[inline(always)]
+fn binary(f: Atom, x: i64, y: i64) -> Option<i64> {
+    // The three commonest first, by the engine's own atoms; the table only
+    // for the rest.
+    if f == atoms::PLUS {
+        return x.checked_add(y);
+    } else if f == atoms::MINUS {
+        return x.checked_sub(y);
+    } else if f == atoms::STAR {
+        return x.checked_mul(y);
+    }
+    let ops = fast_ops();
+    if f == ops.int_div {
+        x.checked_div(y)
+    } else if f == ops.modulo {
+        let r = x.checked_rem(y)?;
+        Some(if r != 0 && (r < 0) != (y < 0) {
+            r + y
+        } else {
+            r
+        })
+    } else if f == ops.rem {
+        x.checked_rem(y)
+    } else if f == ops.shr {
+        match y {
+            0..=63 => Some(x >> y),
+            64.. => Some(if x < 0 { -1 } else { 0 }),
+            _ => None,
+        }
+    } else if f == ops.shl {
+        match y {
+            0..=62 => {
+                let r = x << y;
+                (r >> y == x).then_some(r)
+            }
+            _ => None,
+        }
+    } else if f == ops.and {
+        Some(x & y)
+    } else if f == ops.or {
+        Some(x | y)
+    } else if f == ops.min {
+        Some(x.min(y))
+    } else if f == ops.max {
+        Some(x.max(y))
+    } else {
+        None
+    }
+}
+
+/// A unary operator of the fast path (`-`, `abs`).
+#[inline(always)]
+fn unary(f: Atom, x: i64) -> Option<i64> {
+    if f == atoms::MINUS {
+        x.checked_neg()
+    } else if f == fast_ops().abs {
+        x.checked_abs()
+    } else {
+        None
     }
 }
 

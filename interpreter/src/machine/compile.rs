@@ -307,6 +307,9 @@ pub enum Put {
     Build(Cell),
 }
 
+/// [`Clause::prefix`] of a body that needs a frame.
+pub const NO_PREFIX: u32 = u32::MAX;
+
 /// A compiled clause.
 pub struct Clause {
     /// Template cells; see the module doc.
@@ -330,9 +333,15 @@ pub struct Clause {
     /// head does not have. The head's instructions set every slot below it
     /// before it is read.
     pub reset_from: u32,
-    /// The goal's arguments of a chain rule (a body of one call), compiled;
-    /// empty for any other clause.
+    /// The goal's arguments of a chain rule (a body of one call, after
+    /// the `prefix`), compiled; empty for any other clause.
     pub chain: Vec<Put>,
+    /// How many instructions of the body, inline builtins and cuts, come
+    /// before its one call or its end, when the body is of that form:
+    /// `enter_clause` runs them on the head's slots and calls the goal
+    /// without a frame (`len([_|T], N0, N) :- N1 is N0 + 1, len(T, N1, N)`,
+    /// `p(X) :- X > 0, !.`). [`NO_PREFIX`] for any other body.
+    pub prefix: u32,
     /// Big integers of the template.
     pub bigs: Vec<Arc<BigInt>>,
     /// Strings of the template.
@@ -722,8 +731,35 @@ impl<'a, S: Store> Compiler<'a, S> {
     fn finish(self, head: u32, arity: u32, key: Key, term: FlatTerm) -> (Clause, Vec<Cell>) {
         let (head_ops, subs, reset_from, mut seen) =
             compile_head(&self.cells, head, arity, self.nvars);
-        let chain = match self.body.as_slice() {
-            [Instr::Call(p, base)] => (0..p.arity)
+        // A body of inline builtins and cuts, then one call or nothing.
+        let prefix = {
+            let plain = |i: &Instr| matches!(i, Instr::Inline(..) | Instr::Cut);
+            match self.body.split_last() {
+                Some((Instr::Call(..), rest)) if rest.iter().all(plain) => rest.len() as u32,
+                Some(_) if self.body.iter().all(plain) => self.body.len() as u32,
+                _ => NO_PREFIX,
+            }
+        };
+        if prefix != NO_PREFIX {
+            // The prefix's variables are in the slots by the call: an
+            // inline builtin that succeeds has read each of its arguments,
+            // and so made a variable for one first met there.
+            for i in &self.body[..prefix as usize] {
+                if let Instr::Inline(_, base, p) = i {
+                    for k in 0..p.arity {
+                        template_vars(&self.cells, self.cells[(base + k) as usize], |n| {
+                            seen[n as usize] = true
+                        });
+                    }
+                }
+            }
+        }
+        let last = match self.body.last() {
+            Some(Instr::Call(p, base)) if prefix != NO_PREFIX => Some((p.arity, *base)),
+            _ => None,
+        };
+        let chain = match last {
+            Some((arity, base)) => (0..arity)
                 .map(|k| {
                     let t = self.cells[(base + k) as usize];
                     match t {
@@ -750,6 +786,7 @@ impl<'a, S: Store> Compiler<'a, S> {
                 subs,
                 reset_from,
                 chain,
+                prefix,
                 kw: key.word(),
                 cells: self.cells,
                 arity,

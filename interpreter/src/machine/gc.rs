@@ -69,6 +69,38 @@ impl Marks {
 }
 
 impl Machine {
+    /// Which frames a continuation can still reach: those of the current
+    /// and the next continuation, of every choicepoint and of every saved
+    /// query, and their parents. The others are dead (a frame stays in the
+    /// vector until the next frame is allocated over it), and their
+    /// variables are no roots: a body run without a frame (an inline
+    /// prefix, a chain rule) allocates none, and so left the frame of a
+    /// call that had returned holding a 100,000-element list it built.
+    fn live_frames(&self) -> Vec<bool> {
+        let mut live = vec![false; self.frames.len()];
+        let mut work: Vec<u32> = vec![self.cont.frame, self.next.frame];
+        for cp in &self.cps {
+            work.push(cp.cont.frame);
+            if let super::CpKind::Alt { frame, .. } = cp.kind {
+                work.push(frame);
+            }
+        }
+        for s in &self.saved {
+            work.push(s.cont.frame);
+            work.push(s.next.frame);
+        }
+        while let Some(f) = work.pop() {
+            match live.get_mut(f as usize) {
+                Some(l) if !*l => {
+                    *l = true;
+                    work.push(self.frames[f as usize].cont.frame);
+                }
+                _ => {}
+            }
+        }
+        live
+    }
+
     /// Collect garbage now.
     // Marking tests-and-sets a bit inside each arm; folding that into a
     // match guard (as clippy suggests) would hide the side effect.
@@ -85,7 +117,8 @@ impl Machine {
         // Roots: cells outside the heap whose contents point into it, and
         // heap cells that must stay (frame variables, trailed variables).
         let mut root_cells: Vec<Cell> = Vec::new();
-        for fr in &self.frames {
+        let live = self.live_frames();
+        for (fr, _) in self.frames.iter().zip(&live).filter(|(_, l)| **l) {
             for k in 0..fr.clause.nvars {
                 let a = fr.vars + k;
                 if (a as usize) < len && !marks.test_set(a) {

@@ -818,8 +818,19 @@ impl Machine {
             self.cont = cont;
             return true;
         }
-        if cl.body.len() == 1 {
-            if let Instr::Call(p, _) = &cl.body[0] {
+        let mut pc = 0;
+        if cl.prefix != 0 && cl.prefix != compile::NO_PREFIX {
+            match self.run_prefix(cl, cut_b) {
+                None => return false,
+                Some(p) => pc = p,
+            }
+            if pc as usize == cl.body.len() {
+                self.cont = cont;
+                return true;
+            }
+        }
+        if pc == cl.prefix {
+            if let Instr::Call(p, _) = &cl.body[pc as usize] {
                 // A chain rule `H :- G.`: build G's arguments straight from
                 // the head's bindings and call it with the caller's
                 // continuation. No frame is needed (binarisation).
@@ -864,8 +875,39 @@ impl Machine {
             cut_b,
             cont,
         });
-        self.cont = Cont { frame: idx, pc: 0 };
+        self.cont = Cont { frame: idx, pc };
         true
+    }
+
+    /// Run the inline prefix of `cl`'s body ([`Clause::prefix`]) on the
+    /// head's slots, without a frame: how far it got (the prefix's end,
+    /// or an instruction that needs its builtin's call: an error, a case
+    /// the inline form leaves to the call, the inference limit), or `None`
+    /// when an instruction failed.
+    #[inline(never)]
+    fn run_prefix(&mut self, cl: &Clause, cut_b: u32) -> Option<u32> {
+        let mut pc = 0;
+        while pc < cl.prefix {
+            match &cl.body[pc as usize] {
+                Instr::Cut => self.cut_to(cut_b as usize),
+                Instr::Inline(op, base, _) => {
+                    if self.inferences >= self.stop_at {
+                        break;
+                    }
+                    let ok = self.inline::<false>(*op, cl, *base, 0);
+                    let Some(ok) = ok else {
+                        break;
+                    };
+                    self.inferences += 1;
+                    if !ok {
+                        return None;
+                    }
+                }
+                _ => break,
+            }
+            pc += 1;
+        }
+        Some(pc)
     }
 
     /// Call a user predicate with the argument registers. `Ok(false)` on
@@ -1295,7 +1337,7 @@ impl Machine {
                     // An inference, as the call it stands for; at the limit
                     // the call raises it.
                     let ok = if self.inferences < self.stop_at {
-                        self.inline(op, cl, base, vars)
+                        self.inline::<true>(op, cl, base, vars)
                     } else {
                         None
                     };
@@ -1379,47 +1421,71 @@ impl Machine {
     /// whether it succeeded, or `None` for a case it leaves to the
     /// builtin's call (which then raises any error).
     #[inline(always)]
-    fn inline(&mut self, op: Inline, cl: &Clause, base: u32, vars: u32) -> Option<bool> {
-        use crate::library::arith_preds::fast_eval;
-        let a = self.frame_arg(cl, cl.template_cell(base), vars);
+    ///
+    /// With `FRAME` false the clause's variables are the head's slots (the
+    /// inline prefix of a body that `enter_clause` runs without a frame).
+    fn inline<const FRAME: bool>(
+        &mut self,
+        op: Inline,
+        cl: &Clause,
+        base: u32,
+        vars: u32,
+    ) -> Option<bool> {
+        use crate::library::arith_preds::fast_eval_template;
         // A function, not a closure: the closure was not inlined.
         #[inline(always)]
-        fn arg(m: &mut Machine, cl: &Clause, at: u32, vars: u32) -> Cell {
-            m.frame_arg(cl, cl.template_cell(at), vars)
+        fn arg<const FRAME: bool>(m: &mut Machine, cl: &Clause, at: u32, vars: u32) -> Cell {
+            let t = cl.template_cell(at);
+            if FRAME {
+                m.frame_arg(cl, t, vars)
+            } else {
+                match t {
+                    Cell::Ref(n) => m.var_of(n, None),
+                    Cell::Atom(_) | Cell::Int(_) | Cell::Flt(_) => t,
+                    _ => m.build_in::<false>(cl, t, 0),
+                }
+            }
         }
-        Some(match op {
-            Inline::Unify => {
-                let b = arg(self, cl, base + 1, vars);
-                self.unify(a, b)
-            }
-            Inline::Same | Inline::NotSame => {
-                let b = arg(self, cl, base + 1, vars);
-                (unify::compare(&self.heap, a, b) == std::cmp::Ordering::Equal)
-                    == (op == Inline::Same)
-            }
+        // Arithmetic reads its expressions from the template, unbuilt.
+        let eval = |m: &Machine, k: u32| {
+            fast_eval_template::<FRAME>(m, cl, cl.template_cell(base + k), vars)
+        };
+        match op {
             Inline::Is => {
-                let e = arg(self, cl, base + 1, vars);
-                let v = fast_eval(self, e)?;
-                self.unify(a, Cell::Int(v))
+                let v = eval(self, 1)?;
+                let a = arg::<FRAME>(self, cl, base, vars);
+                return Some(self.unify(a, Cell::Int(v)));
             }
             Inline::Lt | Inline::Gt | Inline::Le | Inline::Ge | Inline::ArEq | Inline::ArNe => {
-                let x = fast_eval(self, a)?;
-                let e = arg(self, cl, base + 1, vars);
-                let y = fast_eval(self, e)?;
-                match op {
+                let x = eval(self, 0)?;
+                let y = eval(self, 1)?;
+                return Some(match op {
                     Inline::Lt => x < y,
                     Inline::Gt => x > y,
                     Inline::Le => x <= y,
                     Inline::Ge => x >= y,
                     Inline::ArEq => x == y,
                     _ => x != y,
-                }
+                });
+            }
+            _ => {}
+        }
+        let a = arg::<FRAME>(self, cl, base, vars);
+        Some(match op {
+            Inline::Unify => {
+                let b = arg::<FRAME>(self, cl, base + 1, vars);
+                self.unify(a, b)
+            }
+            Inline::Same | Inline::NotSame => {
+                let b = arg::<FRAME>(self, cl, base + 1, vars);
+                (unify::compare(&self.heap, a, b) == std::cmp::Ordering::Equal)
+                    == (op == Inline::Same)
             }
             Inline::Arg => {
                 let Cell::Int(i) = self.heap.deref(a) else {
                     return None;
                 };
-                let t = arg(self, cl, base + 1, vars);
+                let t = arg::<FRAME>(self, cl, base + 1, vars);
                 let t = self.heap.deref(t);
                 let (_, arity, first) = match t {
                     Cell::Cmp(_) | Cell::Lst(_) => self.heap.functor_of(t)?,
@@ -1429,7 +1495,7 @@ impl Machine {
                     return None;
                 }
                 let x = self.heap.cell(first + i as u32 - 1);
-                let out = arg(self, cl, base + 2, vars);
+                let out = arg::<FRAME>(self, cl, base + 2, vars);
                 self.unify(x, out)
             }
             Inline::Functor => {
@@ -1441,8 +1507,8 @@ impl Machine {
                     Some((f, n, _)) => (Cell::Atom(f), n as i64),
                     None => (t, 0),
                 };
-                let n = arg(self, cl, base + 1, vars);
-                let k = arg(self, cl, base + 2, vars);
+                let n = arg::<FRAME>(self, cl, base + 1, vars);
+                let k = arg::<FRAME>(self, cl, base + 2, vars);
                 self.unify(n, name) && self.unify(k, Cell::Int(arity))
             }
             _ => op.test(self.heap.deref(a)),

@@ -774,3 +774,157 @@ fn structures_unify_whichever_argument_needs_the_walk() {
         assert_eq!(answers(&mut m, q), want, "{q}");
     }
 }
+
+/// Arithmetic in a clause body is evaluated from the clause's template,
+/// without building the expression (`fast_eval_template`): every operator
+/// of the fast path, and some it leaves to the evaluator, in the shapes the
+/// template path treats apart (an operator over two numbers or variables,
+/// a nested expression, a unary operator), over values of every kind, must
+/// answer, and raise, as `is/2` and the comparisons called on the built
+/// term do. The reference adds zero six times over, deeper than any fast
+/// path looks, so that the full evaluator computes it.
+#[test]
+fn arithmetic_from_the_template_answers_as_the_builtins_do() {
+    let binary = [
+        "+", "-", "*", "//", "mod", "rem", ">>", "<<", "/\\", "\\/", "min", "max", "/", "**",
+        "div", "atan2",
+    ];
+    let mut prog = String::from(
+        "vals([_, a, [], 3, -7, 0, 2, 63, 64, 2.5, 100000000000000000000, \
+         9223372036854775807, -9223372036854775808, f(1), 1 + 2, max(2, 5) mod 3, -(1)]).\n\
+         outcome(G, As, R) :- catch(findall(As, G, R), error(E, _), R = error(E)).\n\
+         deep(E, ((((((E + 0) + 0) + 0) + 0) + 0) + 0)).\n\
+         nat_is(R, E) :- deep(E, D), G =.. [is, R, D], call(G).\n\
+         nat_lt(X, Y) :- deep(X, D), G =.. [<, D, Y], call(G).\n\
+         nat_eq(X, Y) :- deep(Y, D), G =.. [=:=, X, D], call(G).\n",
+    );
+    // Each shape: the inline clause, and the expression it evaluates as a
+    // term (for the builtin's call).
+    let mut shapes = Vec::new();
+    for (i, op) in binary.iter().enumerate() {
+        let q = crate::term::write::quoted_name(op);
+        for (j, (body, term)) in [
+            ("R is {q}(A, B)", "E = {q}(A, B), nat_is(R, E)"),
+            ("R is {q}(A, 3)", "E = {q}(A, 3), nat_is(R, E)"),
+            ("R is {q}(7, B)", "E = {q}(7, B), nat_is(R, E)"),
+            (
+                "R is {q}(A, B) + {q}(B, 2)",
+                "E = {q}(A, B) + {q}(B, 2), nat_is(R, E)",
+            ),
+            (
+                "{q}(A, B) < B - 1, R = y",
+                "E = {q}(A, B), nat_lt(E, B - 1), R = y",
+            ),
+            (
+                "A + 1 =:= {q}(B, A), R = y",
+                "E = {q}(B, A), nat_eq(A + 1, E), R = y",
+            ),
+        ]
+        .iter()
+        .enumerate()
+        {
+            let body = body.replace("{q}", &q);
+            let term = term.replace("{q}", &q);
+            prog.push_str(&format!(
+                "inl_{i}_{j}(R, A, B) :- {body}.\nref_{i}_{j}(R, A, B) :- {term}.\n"
+            ));
+            shapes.push(format!("{i}_{j}"));
+        }
+    }
+    for (j, op) in ["-", "abs", "sign"].iter().enumerate() {
+        prog.push_str(&format!(
+            "inl_u{j}(R, A, _) :- R is {op}(A) - 1.\n\
+             ref_u{j}(R, A, _) :- E = {op}(A) - 1, nat_is(R, E).\n"
+        ));
+        shapes.push(format!("u{j}"));
+    }
+    let mut m = machine(&prog);
+    let mut checked = 0;
+    for s in &shapes {
+        let q = format!(
+            "vals(Vs), findall(x, (member(A, Vs), member(B, Vs)), L), length(L, N), \
+             forall((member(A, Vs), member(B, Vs)), \
+             (outcome(inl_{s}(R1, A, B), R1, O1), outcome(ref_{s}(R2, A, B), R2, O2), \
+             (O1 =@= O2 -> true ; throw(differ({s}, A, B, O1, O2))))), X = N"
+        );
+        let a = answers(&mut m, &q);
+        assert_eq!(a.len(), 1, "{s}: {a:?}");
+        checked += a[0]
+            .parse::<usize>()
+            .unwrap_or_else(|_| panic!("{s}: {a:?}"));
+    }
+    assert_eq!(checked, shapes.len() * 17 * 17);
+}
+
+/// A body of inline builtins and cuts before one call (or before its end)
+/// runs on the head's slots without a frame (`Clause::prefix`). Each body
+/// here answers, and raises, as the same body run by `call/1` (which runs
+/// it in a frame); the bodies cover variables first met in the prefix and
+/// used by the call, every kind of inline builtin, a failure in the
+/// prefix, and builtins that must fall back to their call (an unbound or
+/// non-numeric operand, `arg/3` out of range).
+#[test]
+fn an_inline_prefix_answers_as_the_same_body_in_a_frame() {
+    let bodies = [
+        "Y is X + 1, q(Y, Z)",
+        "Y is X * 2 - 1, Y > 0, q(Y, Z)",
+        "X > 1, Y = f(X, W), Y = f(_, W), q(Y, Z)",
+        "Y = g(X, _), functor(Y, F, N), arg(1, Y, A), q(F/N-A, Z)",
+        "arg(3, f(X), A), q(A, Z)",
+        "var(V), V = X, nonvar(V), atom(X), q(V, Z)",
+        "integer(X), X =:= 2, q(X, Z)",
+        "X == a, q(X, Z)",
+        "X \\== a, Y is X - 0, q(Y, Z)",
+        "Y is X + W, q(Y, Z)",
+        "Z = X",
+        "X = 2, Z = two",
+        "number(X), Y is X // 0, Z = Y",
+    ];
+    let mut prog = String::from(
+        "q(Y, Z) :- Z = got(Y).\n\
+         vals([_, a, 0, 1, 2, 7, 2.5, f(1), \"s\"]).\n\
+         outcome(G, As, R) :- catch(findall(As, G, R), error(E, _), R = error(E)).\n",
+    );
+    for (i, b) in bodies.iter().enumerate() {
+        prog.push_str(&format!(
+            "pre{i}(X, Z) :- {b}.\nref{i}(X, Z) :- call(({b})).\n"
+        ));
+    }
+    let mut m = machine(&prog);
+    for (i, body) in bodies.iter().enumerate() {
+        // The compiled clause has the prefix form.
+        let p =
+            m.db.lookup(crate::term::Atom::new(&format!("pre{i}")), 2)
+                .expect("defined");
+        let prefix = p.clauses.load().first().map(|c| c.prefix);
+        assert_ne!(prefix, Some(super::compile::NO_PREFIX), "{}", body);
+        let q = format!(
+            "vals(Vs), forall(member(X, Vs), (copy_term(X, Y), \
+             outcome(pre{i}(X, Z1), X-Z1, O1), outcome(ref{i}(Y, Z2), Y-Z2, O2), \
+             (O1 =@= O2 -> true ; throw(differ({i}, X, O1, O2))))), X = same"
+        );
+        assert_eq!(answers(&mut m, &q), vec!["same"], "{}", body);
+    }
+}
+
+/// A cut in an inline prefix cuts the clause's alternatives, as in a frame.
+#[test]
+fn a_cut_in_an_inline_prefix_commits() {
+    let mut m = machine(
+        "p(X, Y) :- X > 1, !, Y = big.\n\
+         p(X, Y) :- X > 0, !, Y is X * 10, r(Y).\n\
+         p(_, small).\n\
+         r(_).\n\
+         s(X, Y) :- X > 1, !, Y = big, fail.\n\
+         s(_, small).\n",
+    );
+    assert_eq!(answers(&mut m, "p(5, X)"), vec!["big"]);
+    assert_eq!(answers(&mut m, "p(1, X)"), vec!["10"]);
+    assert_eq!(answers(&mut m, "p(0, X)"), vec!["small"]);
+    assert!(answers(&mut m, "s(5, _)").is_empty());
+    assert_eq!(answers(&mut m, "s(0, X)"), vec!["small"]);
+    assert_eq!(
+        answers(&mut m, "findall(Y, (member(X, [3, 1, 0]), p(X, Y)), X)"),
+        vec!["[big,10,small]"]
+    );
+}
