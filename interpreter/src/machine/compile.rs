@@ -205,6 +205,24 @@ pub enum Inline {
 }
 
 impl Inline {
+    /// Does the inline form answer every case itself? (`=/2`, `==/2`,
+    /// `\==/2` and the type tests do; the others leave cases to the
+    /// builtin's call.)
+    pub fn always_answers(self) -> bool {
+        !matches!(
+            self,
+            Inline::Is
+                | Inline::Lt
+                | Inline::Gt
+                | Inline::Le
+                | Inline::Ge
+                | Inline::ArEq
+                | Inline::ArNe
+                | Inline::Arg
+                | Inline::Functor
+        )
+    }
+
     /// The inline form of a builtin, if it has one.
     pub fn of(name: &str, arity: u32) -> Option<Inline> {
         Some(match (name, arity) {
@@ -336,8 +354,9 @@ pub struct Clause {
     /// The goal's arguments of a chain rule (a body of one call, after
     /// the `prefix`), compiled; empty for any other clause.
     pub chain: Vec<Put>,
-    /// How many instructions of the body, inline builtins and cuts, come
-    /// before its one call or its end, when the body is of that form:
+    /// How many instructions of the body, inline builtins, cuts and
+    /// `fail`, come before its one call or its end, when the body is of
+    /// that form:
     /// `enter_clause` runs them on the head's slots and calls the goal
     /// without a frame (`len([_|T], N0, N) :- N1 is N0 + 1, len(T, N1, N)`,
     /// `p(X) :- X > 0, !.`). [`NO_PREFIX`] for any other body.
@@ -600,10 +619,14 @@ impl<'a, S: Store> Compiler<'a, S> {
                 Task::Goal(g, cut) => self.goal(g, cut, &mut tasks)?,
             }
         }
-        // A body of one goal stays a call: a chain rule needs no frame
-        // (see `Machine::enter_clause`), which costs more than the call.
-        if let [Instr::Inline(_, base, p)] = self.body.as_slice() {
-            self.body = vec![Instr::Call(p.clone(), *base)];
+        // A body of one inline goal runs on the head's slots with no frame
+        // (an inline prefix, see `Clause::prefix`). One that may need its
+        // builtin's call (`X is Y` over floats) stays a call: a chain rule
+        // needs no frame either, and the fallback would make one.
+        if let [Instr::Inline(op, base, p)] = self.body.as_slice() {
+            if !op.always_answers() {
+                self.body = vec![Instr::Call(p.clone(), *base)];
+            }
         }
         // Resolve labels.
         for i in self.body.iter_mut() {
@@ -731,9 +754,10 @@ impl<'a, S: Store> Compiler<'a, S> {
     fn finish(self, head: u32, arity: u32, key: Key, term: FlatTerm) -> (Clause, Vec<Cell>) {
         let (head_ops, subs, reset_from, mut seen) =
             compile_head(&self.cells, head, arity, self.nvars);
-        // A body of inline builtins and cuts, then one call or nothing.
+        // A body of inline builtins, cuts and `fail`, then one call or
+        // nothing.
         let prefix = {
-            let plain = |i: &Instr| matches!(i, Instr::Inline(..) | Instr::Cut);
+            let plain = |i: &Instr| matches!(i, Instr::Inline(..) | Instr::Cut | Instr::Fail);
             match self.body.split_last() {
                 Some((Instr::Call(..), rest)) if rest.iter().all(plain) => rest.len() as u32,
                 Some(_) if self.body.iter().all(plain) => self.body.len() as u32,

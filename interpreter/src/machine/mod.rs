@@ -890,6 +890,7 @@ impl Machine {
         while pc < cl.prefix {
             match &cl.body[pc as usize] {
                 Instr::Cut => self.cut_to(cut_b as usize),
+                Instr::Fail => return None,
                 Instr::Inline(op, base, _) => {
                     if self.inferences >= self.stop_at {
                         break;

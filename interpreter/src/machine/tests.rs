@@ -856,8 +856,8 @@ fn arithmetic_from_the_template_answers_as_the_builtins_do() {
     assert_eq!(checked, shapes.len() * 17 * 17);
 }
 
-/// A body of inline builtins and cuts before one call (or before its end)
-/// runs on the head's slots without a frame (`Clause::prefix`). Each body
+/// A body of inline builtins, cuts and `fail` before one call (or before
+/// its end) runs on the head's slots without a frame (`Clause::prefix`). Each body
 /// here answers, and raises, as the same body run by `call/1` (which runs
 /// it in a frame); the bodies cover variables first met in the prefix and
 /// used by the call, every kind of inline builtin, a failure in the
@@ -879,6 +879,9 @@ fn an_inline_prefix_answers_as_the_same_body_in_a_frame() {
         "Z = X",
         "X = 2, Z = two",
         "number(X), Y is X // 0, Z = Y",
+        "atom(X), fail",
+        "integer(X), X > 1, !, fail",
+        "!, Z = X",
     ];
     let mut prog = String::from(
         "q(Y, Z) :- Z = got(Y).\n\
