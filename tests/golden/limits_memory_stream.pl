@@ -6,3 +6,6 @@
 % SWI-Prolog.
 p(Y) :- with_output_to(string(X), writeq(Y)), p(X).
 grow(A) :- format(atom(B), "~w~w", [A, A]), grow(B).
+% A term of 2^40 leaves in a few cells: the writer stops once its text
+% is past what is left of the limit, instead of writing it whole first.
+big(T) :- length(L, 40), foldl([_, T0, f(T0, T0)]>>true, L, a, T).

@@ -13,3 +13,8 @@ powers :- between(1, 1000, _), X is 9223372036854775807 ** 80000, X < 0.
 % but evaluates in 2^40 steps, in one call of is/2: the evaluation reads the
 % deadline every million steps (found by the run_program fuzz target).
 dag(X) :- (tab(min(X, 1000)) ; reverse(X, X)), dag(-(X, X)), dag(X).
+% A term that shares its subterms writes text exponential in its size:
+% each level prints twice the last (369 MB at the 25th level took one
+% print/1 15 s). The writer reads the deadline as it goes (found by the
+% run_program fuzz target).
+doubling(X) :- with_output_to(string(_), print(X)), doubling([X, -2.5, X|0]).

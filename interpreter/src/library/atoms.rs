@@ -489,16 +489,21 @@ fn bindings(m: &mut Machine, names: &[(String, u32)], vars: &[Cell]) -> Cell {
 }
 
 /// A term as `term_to_atom/2` and `term_string/2` write it: quoted, and
-/// (unlike `writeq/1`, as in SWI-Prolog) without `numbervars`.
-fn term_text(m: &Machine, t: Cell) -> String {
-    let ops = m.db.ops.read().unwrap_or_else(|e| e.into_inner());
-    let opts = WriteOptions {
-        quoted: true,
-        ..WriteOptions::default()
-    };
-    let mut s = String::new();
-    write_term(&m.heap, t, &opts, &ops, &mut s);
-    s
+/// (unlike `writeq/1`, as in SWI-Prolog) without `numbervars`; by a writer
+/// that Ctrl-C, a time limit and the memory limit stop
+/// (`io::stoppable_text`).
+fn term_text(m: &mut Machine, t: Cell) -> PResult<String> {
+    super::io::stoppable_text(m, |m, stop| {
+        let ops = m.db.ops.read().unwrap_or_else(|e| e.into_inner());
+        let opts = WriteOptions {
+            quoted: true,
+            stop,
+            ..WriteOptions::default()
+        };
+        let mut s = String::new();
+        write_term(&m.heap, t, &opts, &ops, &mut s);
+        s
+    })
 }
 
 // ============================================================ ISO 8.16
@@ -1117,7 +1122,7 @@ fn term_text2(m: &mut Machine, args: &[Cell], kind: Out) -> PResult<bool> {
         let (t, _, _) = read_text(m, &text)?;
         return Ok(m.unify(args[0], t));
     }
-    let s = term_text(m, args[0]);
+    let s = term_text(m, args[0])?;
     let c = out_cell(m, &s, kind)?;
     Ok(m.unify(a, c))
 }
@@ -2116,7 +2121,7 @@ mod tests {
         Some(
             names
                 .into_iter()
-                .map(|(n, i)| (n, term_text(m, vars[i as usize])))
+                .map(|(n, i)| (n, term_text(m, vars[i as usize]).expect("written")))
                 .collect(),
         )
     }

@@ -12,7 +12,7 @@
 
 use crate::library::args::single_char;
 use crate::reader::OpTable;
-use crate::term::write::{format_float, write_term, WriteOptions};
+use crate::term::write::{format_float, write_term, StopCheck, WriteOptions};
 use crate::term::{atoms, Cell, Store};
 use num_bigint::BigInt;
 use num_traits::{Signed, ToPrimitive};
@@ -96,7 +96,9 @@ const LIMIT: i64 = 1 << 24;
 /// output column at entry, so that `~t~20|` lines up after earlier output on
 /// the line. On error, `out` holds the text produced before the error (SWI
 /// prints it too). `eval` evaluates the argument of a numeric directive that
-/// is not a number; without one, such an argument is a type error.
+/// is not a number; without one, such an argument is a type error. `stop`
+/// is the writers' stop check for `~w` and its kin (`WriteOptions::stop`).
+#[allow(clippy::too_many_arguments)]
 pub fn format_with<S: Store>(
     store: &S,
     fmt: &str,
@@ -105,8 +107,10 @@ pub fn format_with<S: Store>(
     out: &mut String,
     column_start: usize,
     eval: Option<&mut Evaluator>,
+    stop: Option<StopCheck<'_>>,
 ) -> Result<(), FormatError> {
     let mut st = State {
+        stop,
         store,
         ops,
         out,
@@ -125,6 +129,8 @@ pub fn format_with<S: Store>(
 
 /// The formatter's state.
 struct State<'s, 'o, 'e, 'f, S: Store> {
+    /// Stops the writer of `~w` and its kin (`WriteOptions::stop`).
+    stop: Option<StopCheck<'s>>,
     store: &'s S,
     ops: &'s OpTable,
     out: &'o mut String,
@@ -420,7 +426,11 @@ impl<S: Store> State<'_, '_, '_, '_, S> {
     fn write(&mut self, opts: &WriteOptions) -> Result<(), FormatError> {
         let c = self.next()?;
         let mut s = String::new();
-        write_term(self.store, c, opts, self.ops, &mut s);
+        let opts = WriteOptions {
+            stop: self.stop,
+            ..*opts
+        };
+        write_term(self.store, c, &opts, self.ops, &mut s);
         self.emit(&s);
         Ok(())
     }
@@ -608,7 +618,7 @@ mod tests {
         let cells: Vec<Cell> = args.iter().map(|a| build(&mut ft, a)).collect();
         let ops = OpTable::with_defaults();
         let mut out = String::new();
-        let r = format_with(&ft, fmt, &cells, &ops, &mut out, col, None);
+        let r = format_with(&ft, fmt, &cells, &ops, &mut out, col, None, None);
         (out, r)
     }
 
@@ -1080,12 +1090,13 @@ mod tests {
             &mut out,
             0,
             Some(&mut eval),
+            None,
         );
         assert_eq!(r, Ok(()));
         assert_eq!(out, "3 3.00");
         let mut out = String::new();
         let mut eval = |_c: Cell| Ok(FormatNumber::Flt(2.0));
-        let r = format_with(&ft, "~d", &[sum], &ops, &mut out, 0, Some(&mut eval));
+        let r = format_with(&ft, "~d", &[sum], &ops, &mut out, 0, Some(&mut eval), None);
         assert_eq!(r, Err(FormatError::ArgumentType('d', sum)));
     }
 

@@ -29,7 +29,7 @@ use crate::machine::database::{Builtin, NativeFn::Det};
 use crate::machine::error::{Culprit, PResult, PrologError};
 use crate::machine::Machine;
 use crate::reader::{ReadError, ReadTerm, Reader};
-use crate::term::write::{write_term, WriteOptions};
+use crate::term::write::{write_term, StopCheck, WriteOptions};
 use crate::term::{atoms, Atom, Cell, FlatTerm, Store};
 use std::path::{Component, Path, PathBuf};
 
@@ -1258,9 +1258,100 @@ fn write_options(m: &Machine, l: Cell) -> PResult<WOpts> {
     Ok(o)
 }
 
-/// Text of `t` with options `o` (the user's `portray/1` aside).
-fn render(m: &Machine, t: Cell, o: &WOpts) -> String {
+/// Why the writer was stopped (see `WriteOptions::stop`).
+#[derive(Clone, Copy)]
+enum WriteStop {
+    Interrupt,
+    Deadline,
+    Memory,
+}
+
+/// Text of `t` with options `o` (the user's `portray/1` aside), by a
+/// writer that stops as [`stoppable_text`] says.
+fn render(m: &mut Machine, t: Cell, o: &WOpts) -> PResult<String> {
     let iso = m.db.flags.read().map(|f| f.iso).unwrap_or(false);
+    stoppable_text(m, |m, stop| render_with(m, t, o, iso, stop))
+}
+
+/// Text that `write` makes with a writer given a [`StopCheck`] (as its
+/// `WriteOptions::stop`) from a [`WriteGuard`]; then raises as the guard
+/// says.
+pub(crate) fn stoppable_text(
+    m: &mut Machine,
+    write: impl FnOnce(&Machine, Option<StopCheck<'_>>) -> String,
+) -> PResult<String> {
+    let guard = WriteGuard::new(m);
+    let check = |len: usize| guard.check(len);
+    let text = write(m, Some(StopCheck(&check)));
+    guard.finish(m)?;
+    Ok(text)
+}
+
+/// What stops a writer (`WriteOptions::stop`): Ctrl-C, the deadline of
+/// `call_with_time_limit/2`, and text longer than what is left of the
+/// `stack_limit` flag. `finish` raises as a call would (`$aborted`,
+/// `time_limit_exceeded`, `resource_error(memory)`). A term that shares its
+/// subterms can write text exponential in its size: 369 MB took one
+/// uninterruptible `print/1` 15 s, and `format("~w", [T])` of a term of
+/// 2^40 leaves ran for hours (found by the `run_program` fuzz target).
+pub(crate) struct WriteGuard {
+    room: u64,
+    deadline: Option<std::time::Instant>,
+    interrupt: std::sync::Arc<std::sync::atomic::AtomicBool>,
+    why: std::cell::Cell<Option<WriteStop>>,
+}
+
+impl WriteGuard {
+    pub(crate) fn new(m: &Machine) -> WriteGuard {
+        WriteGuard {
+            room: m.stack_limit().saturating_sub(m.stack_used()),
+            deadline: m.deadline(),
+            interrupt: m.interrupt.clone(),
+            why: std::cell::Cell::new(None),
+        }
+    }
+
+    /// Should a writer with `len` bytes of text so far stop?
+    pub(crate) fn check(&self, len: usize) -> bool {
+        let w = if self.interrupt.load(std::sync::atomic::Ordering::Relaxed) {
+            Some(WriteStop::Interrupt)
+        } else if self
+            .deadline
+            .is_some_and(|d| std::time::Instant::now() >= d)
+        {
+            Some(WriteStop::Deadline)
+        } else if len as u64 > self.room {
+            Some(WriteStop::Memory)
+        } else {
+            None
+        };
+        if w.is_some() {
+            self.why.set(w);
+        }
+        w.is_some()
+    }
+
+    /// The error for a writer that was stopped, if one was.
+    pub(crate) fn finish(&self, m: &mut Machine) -> PResult<()> {
+        match self.why.get() {
+            None => Ok(()),
+            Some(WriteStop::Memory) => Err(PrologError::Resource(Atom::new("memory"))),
+            Some(WriteStop::Deadline) => {
+                m.check_deadline();
+                Err(m.limit_exceeded())
+            }
+            Some(WriteStop::Interrupt) => {
+                m.interrupt
+                    .store(false, std::sync::atomic::Ordering::Relaxed);
+                Err(PrologError::Thrown(crate::term::FlatTerm::atomic(
+                    Cell::Atom(Atom::new("$aborted")),
+                )))
+            }
+        }
+    }
+}
+
+fn render_with(m: &Machine, t: Cell, o: &WOpts, iso: bool, stop: Option<StopCheck<'_>>) -> String {
     let ops = m.db.ops.read().unwrap_or_else(|e| e.into_inner());
     let opts = WriteOptions {
         quoted: o.quoted,
@@ -1276,6 +1367,7 @@ fn render(m: &Machine, t: Cell, o: &WOpts) -> String {
         canonical_vars: o.canonical,
         quote_non_ascii: o.quote_non_ascii,
         iso,
+        stop,
     };
     let mut s = String::new();
     write_term(&m.heap, t, &opts, &ops, &mut s);
@@ -1309,7 +1401,7 @@ fn write_impl(m: &mut Machine, s: Option<Cell>, t: Cell, o: WOpts) -> PResult<bo
             return Ok(true);
         }
     }
-    let mut text = render(m, t, &o);
+    let mut text = render(m, t, &o)?;
     if o.fullstop {
         // A full stop needs layout after symbol characters (`a+ .`).
         if text
@@ -1802,6 +1894,8 @@ fn run_format(
             Ok(FormatNumber::Int(0))
         };
         let mut scratch = String::new();
+        let guard = WriteGuard::new(m);
+        let check = |len: usize| guard.check(len);
         let _ = format_with(
             &m.heap,
             fmt,
@@ -1810,7 +1904,12 @@ fn run_format(
             &mut scratch,
             column,
             Some(&mut rec),
+            Some(StopCheck(&check)),
         );
+        drop(ops);
+        if let Err(e) = guard.finish(m) {
+            return (String::new(), Err(e));
+        }
     }
     let mut values: Vec<Result<FormatNumber, PrologError>> = Vec::new();
     let n_args = args.len();
@@ -1836,6 +1935,8 @@ fn run_format(
     }
     let mut out = String::new();
     let mut stashed: Option<PrologError> = None;
+    let guard = WriteGuard::new(m);
+    let check = |len: usize| guard.check(len);
     let r = {
         let ops = db.ops.read().unwrap_or_else(|e| e.into_inner());
         let mut next = values.into_iter();
@@ -1849,8 +1950,20 @@ fn run_format(
                 None => Err(FormatError::Instantiation),
             }
         };
-        format_with(&m.heap, fmt, args, &ops, &mut out, column, Some(&mut take))
+        format_with(
+            &m.heap,
+            fmt,
+            args,
+            &ops,
+            &mut out,
+            column,
+            Some(&mut take),
+            Some(StopCheck(&check)),
+        )
     };
+    if let Err(e) = guard.finish(m) {
+        return (out, Err(e));
+    }
     let r = match (r, stashed) {
         (Ok(()), _) => Ok(()),
         (Err(_), Some(e)) => Err(e),

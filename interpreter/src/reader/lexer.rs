@@ -637,11 +637,37 @@ fn integer(digits: &str, radix: u32) -> TokenKind<'static> {
     };
     match i64::from_str_radix(&clean, radix) {
         Ok(v) => TokenKind::Int(v),
-        Err(_) => match BigInt::parse_bytes(clean.as_bytes(), radix) {
+        Err(_) => match big_from_digits(clean.as_bytes(), radix) {
             Some(b) => TokenKind::BigInt(b),
             None => TokenKind::Int(0),
         },
     }
+}
+
+/// Digits below this many are read by `num-bigint` itself.
+const BIG_DIGITS_DIRECT: usize = 2_000;
+
+/// The integer that unsigned `digits` in `radix` write, by halves: the
+/// high half times `radix` to the low half's length, plus the low half.
+/// `num-bigint` reads digits one machine word at a time into the whole
+/// number, which is quadratic: a 2,200,000-digit integer (`X is (-96) ^
+/// 1114112` written and read back by `term_to_atom/2`) took 13 s to read,
+/// uninterruptible (found by the `run_program` fuzz target). By halves the
+/// multiplications are `num-bigint`'s sub-quadratic ones: 0.5 s. The
+/// recursion is as deep as the number of halvings (a dozen for the
+/// longest integer arithmetic makes), not as the term.
+fn big_from_digits(digits: &[u8], radix: u32) -> Option<BigInt> {
+    if digits.len() <= BIG_DIGITS_DIRECT {
+        return BigInt::parse_bytes(digits, radix);
+    }
+    let low = digits.len() / 2;
+    let (hi, lo) = digits.split_at(digits.len() - low);
+    let hi = big_from_digits(hi, radix)?;
+    let lo = big_from_digits(lo, radix)?;
+    if lo.sign() == num_bigint::Sign::Minus {
+        return None;
+    }
+    Some(hi * BigInt::from(radix).pow(low as u32) + lo)
 }
 
 /// The character after `0'` (6.4.4): one character, an escape, or a quote
@@ -895,5 +921,39 @@ mod tests {
             kinds("été Été → 日本"),
             vec![name("été"), Var("Été"), name("→"), name("日本")]
         );
+    }
+
+    /// Reading long integers by halves gives what `num-bigint` reads in one
+    /// piece, at lengths either side of the threshold and of a power of
+    /// two, in every radix the reader has, with leading zeros (a low half
+    /// that starts with zeros) and a bad digit anywhere.
+    #[test]
+    fn long_integers_read_by_halves_as_in_one_piece() {
+        let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
+        let mut next = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x
+        };
+        let alphabet = b"0123456789abcdefghijklmnopqrstuvwxyz";
+        for radix in [2u32, 8, 10, 16, 36] {
+            for len in [1999, 2000, 2001, 4000, 4096, 4097, 10_001, 33_333] {
+                let mut d: Vec<u8> = (0..len)
+                    .map(|_| alphabet[(next() % radix as u64) as usize])
+                    .collect();
+                d[0] = b'1';
+                // A run of zeros where the low half starts.
+                d[len / 2 - 3..len / 2 + 3].fill(b'0');
+                assert_eq!(
+                    big_from_digits(&d, radix),
+                    BigInt::parse_bytes(&d, radix),
+                    "radix {radix}, {len} digits"
+                );
+                let bad = (next() % len as u64) as usize;
+                d[bad] = b'!';
+                assert_eq!(big_from_digits(&d, radix), None, "a bad digit at {bad}");
+            }
+        }
     }
 }

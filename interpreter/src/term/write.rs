@@ -58,6 +58,22 @@ pub struct WriteOptions<'a> {
     /// bracketed except as an argument; `'|'(a, b)` is written with the bar
     /// as an infix operator.
     pub iso: bool,
+    /// Asked every few thousand steps with the length of the text so far:
+    /// `true` stops the writer, leaving the text incomplete, and the caller
+    /// raises (Ctrl-C, a time limit, text past the memory left). A term
+    /// that shares its subterms writes text exponential in its size, and
+    /// writing it was one uninterruptible step of many seconds.
+    pub stop: Option<StopCheck<'a>>,
+}
+
+/// See [`WriteOptions::stop`].
+#[derive(Clone, Copy)]
+pub struct StopCheck<'a>(pub &'a dyn Fn(usize) -> bool);
+
+impl std::fmt::Debug for StopCheck<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("StopCheck")
+    }
 }
 
 impl Default for WriteOptions<'_> {
@@ -76,6 +92,7 @@ impl Default for WriteOptions<'_> {
             canonical_vars: false,
             quote_non_ascii: false,
             iso: false,
+            stop: None,
         }
     }
 }
@@ -630,7 +647,16 @@ impl<S: Store> Writer<'_, '_, S> {
             depth: 1,
             op_arg: false,
         }];
+        let mut steps: u32 = 0;
         while let Some(task) = stack.pop() {
+            steps = steps.wrapping_add(1);
+            if steps & 0xfff == 0 {
+                if let Some(stop) = self.opts.stop {
+                    if (stop.0)(self.out.buf.len()) {
+                        return;
+                    }
+                }
+            }
             match task {
                 Task::Term {
                     cell,
