@@ -1563,8 +1563,27 @@ fn from_u128(v: u128) -> Num {
 fn gcd(x: Num, y: Num) -> PResult<Num> {
     Ok(match ints(x, y)? {
         Ints::Small(a, b) => from_u128(u128::from(gcd_u64(a.unsigned_abs(), b.unsigned_abs()))),
-        Ints::Large(a, b) => Num::from_big(a.gcd(&b)),
+        Ints::Large(a, b) => Num::from_big(big_gcd(a.abs(), b.abs())),
     })
+}
+
+/// The gcd of two non-negative big integers. `num-integer`'s binary gcd
+/// takes a step per bit of the larger, each over all its words: quadratic
+/// in the larger even when the other is 1 (`gcd(-1, 255 ^ 100000)` took
+/// 0.7 s, found by the `run_program` fuzz target). One Euclid step first
+/// brings the larger below the smaller when their sizes differ by half or
+/// more (one division, linear in the larger for a small divisor); two
+/// operands of about the same size still take the binary gcd's time.
+fn big_gcd(a: BigInt, b: BigInt) -> BigInt {
+    let (small, large) = if a.bits() <= b.bits() { (a, b) } else { (b, a) };
+    if small.is_zero() {
+        return large;
+    }
+    if small.bits() * 2 <= large.bits() {
+        let rest = &large % &small;
+        return small.gcd(&rest);
+    }
+    small.gcd(&large)
 }
 
 /// `lcm/2` (SWI): never negative; 0 when either argument is 0.
@@ -2229,6 +2248,17 @@ mod tests {
         is("getbit(5,100)", Int(0));
         is("getbit(**(2,100),100)", Int(1));
         is("gcd(-12,18)", Int(6));
+        is("gcd(-1,^(255,100000))", Int(1));
+        is("gcd(^(3,100),*(^(3,30),^(2,300)))", Int(205891132094649));
+        is(
+            "gcd(^(6,300),^(-4,101))",
+            Num::from_big(BigInt::from(2).pow(202)),
+        );
+        is("gcd(0,^(-5,91))", Num::from_big(BigInt::from(5).pow(91)));
+        is(
+            "gcd(^(-5,91),^(-5,90))",
+            Num::from_big(BigInt::from(5).pow(90)),
+        );
         is("gcd(0,0)", Int(0));
         is("gcd(-9223372036854775808,0)", big("9223372036854775808"));
         is("lcm(-4,6)", Int(12));
