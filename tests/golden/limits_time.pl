@@ -18,3 +18,8 @@ dag(X) :- (tab(min(X, 1000)) ; reverse(X, X)), dag(-(X, X)), dag(X).
 % print/1 15 s). The writer reads the deadline as it goes (found by the
 % run_program fuzz target).
 doubling(X) :- with_output_to(string(_), print(X)), doubling([X, -2.5, X|0]).
+% A failure-driven loop whose every round builds a big list: backtracking
+% shrinks the heap, and the growth that makes a call poll is counted from
+% there (it was counted from the last poll's mark, which the loop never
+% passed again: 100 rounds ran 10 s; found by the run_program fuzz target).
+rounds :- between(1, 100, _), length(X, 1114112), sort(0, @>=, X, _), fail.

@@ -666,6 +666,12 @@ impl Machine {
         self.undo_trail(tt as usize);
         self.heap.cells.truncate(ht as usize);
         self.frames.truncate(ft as usize);
+        // Growth is counted from the heap backtracking left: a
+        // failure-driven loop whose every round builds a big term
+        // (`length(X, 1114112), sort(X, _), fail`) grew back only to where
+        // the last poll had been, never past its mark, and so never polled
+        // the deadline again (found by the run_program fuzz target).
+        self.poll_heap_at = self.poll_heap_at.min(ht as usize + POLL_HEAP_CELLS);
     }
 
     /// Backtrack to the newest choicepoint. `Ok(false)` when the barrier of
