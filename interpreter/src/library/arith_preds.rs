@@ -37,7 +37,7 @@ fn with_engine_rng(m: &mut Machine) -> ArithCtx {
 /// What the engine raises for an evaluation that stopped early (see
 /// `ArithCtx::interrupt`): Ctrl-C's abort, or the exceeded time limit, as
 /// the next call would have raised them.
-fn stopped(m: &mut Machine, s: arith::Stop) -> PrologError {
+pub(crate) fn stopped(m: &mut Machine, s: arith::Stop) -> PrologError {
     match s {
         arith::Stop::Interrupt => {
             m.interrupt

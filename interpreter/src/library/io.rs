@@ -21,6 +21,8 @@
 //! nested query saves and the collector updates.
 
 use crate::library::args::{bound2, single_char};
+use crate::library::arith::Stop;
+use crate::library::arith_preds::stopped;
 use crate::library::format::{format_with, FormatError, FormatNumber};
 use crate::library::messages;
 use crate::library::streams::{Redirect, Sink, Source, Stream, Streams, USER_INPUT, USER_OUTPUT};
@@ -1336,17 +1338,8 @@ impl WriteGuard {
         match self.why.get() {
             None => Ok(()),
             Some(WriteStop::Memory) => Err(PrologError::Resource(Atom::new("memory"))),
-            Some(WriteStop::Deadline) => {
-                m.check_deadline();
-                Err(m.limit_exceeded())
-            }
-            Some(WriteStop::Interrupt) => {
-                m.interrupt
-                    .store(false, std::sync::atomic::Ordering::Relaxed);
-                Err(PrologError::Thrown(crate::term::FlatTerm::atomic(
-                    Cell::Atom(Atom::new("$aborted")),
-                )))
-            }
+            Some(WriteStop::Deadline) => Err(stopped(m, Stop::Deadline)),
+            Some(WriteStop::Interrupt) => Err(stopped(m, Stop::Interrupt)),
         }
     }
 }

@@ -453,19 +453,10 @@ impl Machine {
 
     // ---------------------------------------------------- template building
 
-    #[inline]
-    fn frame_var(&self, base: Option<u32>, n: u32) -> Option<Cell> {
-        base.map(|b| self.heap.deref(Cell::Ref(b + n)))
-    }
-
-    /// Instantiate template cell `t` of `cl` on the heap. With `base` the
-    /// clause's variables are the frame's (`base + n`); without, they are the
-    /// head-unification slots.
-    fn build(&mut self, cl: &Clause, t: Cell, base: Option<u32>) -> Cell {
-        match base {
-            Some(b) => self.build_in::<true>(cl, t, b),
-            None => self.build_in::<false>(cl, t, 0),
-        }
+    /// Instantiate template cell `t` of `cl` on the heap, its variables
+    /// the head-unification slots.
+    fn build(&mut self, cl: &Clause, t: Cell) -> Cell {
+        self.build_in::<false>(cl, t, 0)
     }
 
     /// [`Machine::build`], its variables in the frame at `vars` (`FRAME`) or
@@ -477,7 +468,7 @@ impl Machine {
                 if FRAME {
                     self.heap.deref(Cell::Ref(vars + n))
                 } else {
-                    self.var_of(n, None)
+                    self.var_of(n)
                 }
             }
             Cell::Cmp(_) | Cell::Lst(_) => {
@@ -521,11 +512,9 @@ impl Machine {
         }
     }
 
+    /// Slot `n`'s value, a new variable (kept in the slot) while unset.
     #[inline]
-    fn var_of(&mut self, n: u32, base: Option<u32>) -> Cell {
-        if let Some(v) = self.frame_var(base, n) {
-            return v;
-        }
+    fn var_of(&mut self, n: u32) -> Cell {
         let s = self.slots[n as usize];
         if is_unset(s) {
             let v = self.heap.new_var();
@@ -852,7 +841,7 @@ impl Machine {
                             v
                         }
                         Put::Const(c) => c,
-                        Put::Build(t) => self.build(cl, t, None),
+                        Put::Build(t) => self.build(cl, t),
                     };
                     areg.push(v);
                 }
@@ -1447,7 +1436,7 @@ impl Machine {
                 m.frame_arg(cl, t, vars)
             } else {
                 match t {
-                    Cell::Ref(n) => m.var_of(n, None),
+                    Cell::Ref(n) => m.var_of(n),
                     Cell::Atom(_) | Cell::Int(_) | Cell::Flt(_) => t,
                     _ => m.build_in::<false>(cl, t, 0),
                 }

@@ -402,7 +402,7 @@ impl Machine {
             }
             Sub::Val(n) => self.slot(n),
             Sub::Const(c) => c,
-            Sub::Tmpl(t) => self.build(cl, t, None),
+            Sub::Tmpl(t) => self.build(cl, t),
         };
         self.heap.cells[addr as usize] = v;
     }
@@ -438,7 +438,7 @@ impl Machine {
                         // tables, the constant itself otherwise.
                         let s = match t {
                             Cell::Cmp(_) | Cell::Lst(_) | Cell::Big(_) | Cell::Str(_) => {
-                                self.build(cl, t, None)
+                                self.build(cl, t)
                             }
                             _ => t,
                         };
