@@ -119,7 +119,9 @@ impl Machine {
         let mut root_cells: Vec<Cell> = Vec::new();
         let live = self.live_frames();
         for (fr, _) in self.frames.iter().zip(&live).filter(|(_, l)| **l) {
-            for k in 0..fr.clause.nvars {
+            // SAFETY: a frame's clause is kept alive (see `Keep`).
+            let nvars = unsafe { (*fr.clause).nvars };
+            for k in 0..nvars {
                 let a = fr.vars + k;
                 if (a as usize) < len && !marks.test_set(a) {
                     stack.push(a);

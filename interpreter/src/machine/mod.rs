@@ -86,7 +86,10 @@ impl Cont {
 
 /// A clause activation.
 pub struct Frame {
-    clause: Arc<Clause>,
+    /// The clause, without a reference count of its own: taking and
+    /// dropping one on every frame was an atomic pair per call (3 % of
+    /// `browse`'s time). What keeps it alive is [`Keep`].
+    clause: *const Clause,
     vars: u32,
     cut_b: u32,
     cont: Cont,
@@ -112,7 +115,8 @@ pub enum TrailEntry {
 
 enum CpKind {
     Clauses {
-        clauses: Arc<database::ClauseList>,
+        /// Kept alive as a frame's clause is (see [`Keep`]).
+        clauses: *const database::ClauseList,
         next: u32,
         /// The generation of the call (logical update view).
         gen: u64,
@@ -163,6 +167,37 @@ pub(crate) fn is_unset(c: Cell) -> bool {
     matches!(c, Cell::Fun(..))
 }
 
+/// The owners of what frames and choicepoints point at without a
+/// reference count (a frame's clause, a choicepoint's clause list).
+///
+/// A frame's clause comes from the engine's snapshot of its predicate's
+/// clauses (`Machine::pcache`), from a compiled meta-call (`held`), or is
+/// the engine's own `catch_exit`; a choicepoint's list is such a snapshot.
+/// A snapshot leaves the cache only when its predicate changes, and then
+/// goes to `retired` instead of being dropped, so that a retracted clause
+/// still running in a frame stays alive (the logical update view). Every
+/// frame in `Machine::frames`, live or not, and every choicepoint points
+/// at something owned here or by the cache.
+///
+/// What this holds grows with changes to the program and with meta-calls;
+/// `Machine::sweep_keep` gives it back: once it holds more than twice what
+/// the last sweep left (and more than the stacks' length, so that the
+/// sweep's pass over them is paid for), the sweep takes a counted
+/// reference to each distinct clause and list that a frame or
+/// choicepoint points at and drops the rest. An idle engine holds nothing.
+#[derive(Default)]
+struct Keep {
+    /// Snapshots the cache has let go of.
+    retired: Vec<ClauseList>,
+    /// Clauses compiled for meta-calls, and those the last sweep kept.
+    held: Vec<Arc<Clause>>,
+    /// Size past which the next change sweeps.
+    sweep_at: usize,
+}
+
+/// The owners' size below which no sweep is made.
+const KEEP_MIN: usize = 256;
+
 /// The answers a `findall/3` has collected so far.
 pub struct Bag {
     /// Copies of the template, in order.
@@ -198,6 +233,7 @@ pub struct Machine {
     work: Vec<(u32, Cell)>,
     ustack: Vec<(Cell, Cell)>,
     pcache: Vec<(u64, Option<ClauseList>)>,
+    keep: Keep,
     polls: u32,
     hstack: Vec<(Cell, Cell)>,
     saved: Vec<Saved>,
@@ -273,6 +309,10 @@ impl Machine {
             work: Vec::new(),
             ustack: Vec::new(),
             pcache: Vec::new(),
+            keep: Keep {
+                sweep_at: KEEP_MIN,
+                ..Keep::default()
+            },
             polls: 0,
             hstack: Vec::new(),
             saved: Vec::new(),
@@ -608,9 +648,21 @@ impl Machine {
     /// A continuation that runs the body of `clause` (with its variables set
     /// to `vars`) and then continues with `cont`.
     pub fn push_goal_frame(&mut self, clause: Arc<Clause>, vars: &[Cell], cont: Cont) -> Cont {
+        let ptr = Arc::as_ptr(&clause);
+        self.keep.held.push(clause);
+        let next = self.push_frame_of(ptr, vars, cont);
+        // After the frame is made: a sweep keeps what frames point at.
+        self.note_kept();
+        next
+    }
+
+    /// [`Machine::push_goal_frame`] for a clause already kept alive.
+    fn push_frame_of(&mut self, clause: *const Clause, vars: &[Cell], cont: Cont) -> Cont {
+        // SAFETY: the caller keeps the clause alive (see `Keep`).
+        let nvars = unsafe { (*clause).nvars };
         let base = self.heap.len() as u32;
         self.heap.cells.extend_from_slice(vars);
-        for i in vars.len()..clause.nvars as usize {
+        for i in vars.len()..nvars as usize {
             self.heap.cells.push(Cell::Ref(base + i as u32));
         }
         let cut_b = self.cps.len() as u32;
@@ -621,6 +673,52 @@ impl Machine {
             cont,
         });
         Cont { frame: idx, pc: 0 }
+    }
+
+    /// Something was added to [`Keep`]: sweep it when it is due.
+    #[inline]
+    fn note_kept(&mut self) {
+        let k = &self.keep;
+        if k.retired.len() + k.held.len() >= k.sweep_at {
+            self.sweep_keep();
+        }
+    }
+
+    /// Keep only what frames and choicepoints point at (see [`Keep`]).
+    #[cold]
+    fn sweep_keep(&mut self) {
+        let mut clauses: rustc_hash::FxHashSet<*const Clause> = Default::default();
+        let mut held = Vec::new();
+        for fr in &self.frames {
+            if fr.clause != Arc::as_ptr(&self.catch_exit) && clauses.insert(fr.clause) {
+                // SAFETY: every frame's clause is alive (owned by the cache
+                // or by `keep`, see `Keep`), and was made by an `Arc`: a
+                // counted reference to it may be taken from the pointer.
+                held.push(unsafe {
+                    Arc::increment_strong_count(fr.clause);
+                    Arc::from_raw(fr.clause)
+                });
+            }
+        }
+        let mut lists: rustc_hash::FxHashSet<*const database::ClauseList> = Default::default();
+        let mut retired = Vec::new();
+        for cp in &self.cps {
+            if let CpKind::Clauses { clauses, .. } = cp.kind {
+                if lists.insert(clauses) {
+                    // SAFETY: as above, for a choicepoint's list.
+                    retired.push(unsafe {
+                        Arc::increment_strong_count(clauses);
+                        Arc::from_raw(clauses)
+                    });
+                }
+            }
+        }
+        self.keep.held = held;
+        self.keep.retired = retired;
+        let left = self.keep.held.len() + self.keep.retired.len();
+        self.keep.sweep_at = (2 * left)
+            .max(self.frames.len() + self.cps.len())
+            .max(KEEP_MIN);
     }
 
     // ------------------------------------------------------- choicepoints
@@ -704,7 +802,10 @@ impl Machine {
                     return Ok(true);
                 }
                 CpKind::Clauses { clauses, next, gen } => {
-                    let clauses = clauses.clone();
+                    // SAFETY: the list is kept alive (see `Keep`) at least
+                    // until the frames and choicepoints made from it are
+                    // gone.
+                    let clauses: &database::ClauseList = unsafe { &**clauses };
                     let start = *next as usize;
                     let gen = *gen;
                     let cont = cp.cont;
@@ -797,7 +898,7 @@ impl Machine {
     // --------------------------------------------------------------- calls
 
     /// Unify the head of `cl` with the argument registers and enter its body.
-    fn enter_clause(&mut self, cl: &Arc<Clause>, cont: Cont, cut_b: u32) -> bool {
+    fn enter_clause(&mut self, cl: &Clause, cont: Cont, cut_b: u32) -> bool {
         let nv = cl.nvars as usize;
         // The slots stay allocated at the largest size seen; only the
         // clause's own are reset.
@@ -865,7 +966,7 @@ impl Machine {
             });
         }
         let idx = self.alloc_frame(Frame {
-            clause: cl.clone(),
+            clause: cl,
             vars: base,
             cut_b,
             cont,
@@ -934,13 +1035,10 @@ impl Machine {
             );
             let cut_b = self.cps.len() as u32;
             if let Some(j) = later {
-                let snapshot = self.pcache[pred.id as usize]
-                    .1
-                    .clone()
-                    .unwrap_or_else(|| pred.clauses.load_full());
+                // The snapshot `clauses` points into is the cache's.
                 self.push_cp(
                     CpKind::Clauses {
-                        clauses: snapshot,
+                        clauses: clauses as *const database::ClauseList,
                         next: j as u32,
                         gen,
                     },
@@ -1024,9 +1122,15 @@ impl Machine {
         let v = pred.version.load(Ordering::Acquire);
         let e = &mut self.pcache[id];
         if e.0 != v || e.1.is_none() {
-            *e = (v, Some(pred.clauses.load_full()));
+            // The old snapshot may still hold the clause of a running frame
+            // or a choicepoint's alternatives: it is retired, not dropped.
+            let old = std::mem::replace(e, (v, Some(pred.clauses.load_full())));
+            if let Some(old) = old.1 {
+                self.keep.retired.push(old);
+                self.note_kept();
+            }
         }
-        match &e.1 {
+        match &self.pcache[id].1 {
             Some(a) => Arc::as_ptr(a),
             None => std::ptr::null(),
         }
@@ -1189,8 +1293,8 @@ impl Machine {
         self.areg.push(recovery);
         self.push_cp(CpKind::Catch { active: true }, next, 2);
         self.areg.clear();
-        let exit = self.catch_exit.clone();
-        self.next = self.push_goal_frame(exit, &[Cell::Int(idx as i64)], next);
+        let exit = Arc::as_ptr(&self.catch_exit);
+        self.next = self.push_frame_of(exit, &[Cell::Int(idx as i64)], next);
         self.meta_call(goal)
     }
 
@@ -1272,7 +1376,7 @@ impl Machine {
             // reuse, which happen after the arguments are built.
             let (cl, vars, parent, cut_b) = {
                 let fr = &self.frames[f];
-                (Arc::as_ptr(&fr.clause), fr.vars, fr.cont, fr.cut_b)
+                (fr.clause, fr.vars, fr.cont, fr.cut_b)
             };
             let cl: &Clause = unsafe { &*cl };
             if pc >= cl.body.len() {
@@ -1900,6 +2004,10 @@ impl Machine {
             self.cps.clear();
             self.argstack.clear();
             self.frames.clear();
+            // No frame or choicepoint is left to point at what it held.
+            self.keep.retired.clear();
+            self.keep.held.clear();
+            self.keep.sweep_at = KEEP_MIN;
             self.heap.clear();
             self.poll_heap_at = POLL_HEAP_CELLS;
             self.hb = 0;

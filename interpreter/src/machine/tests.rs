@@ -931,3 +931,88 @@ fn a_cut_in_an_inline_prefix_commits() {
         vec!["[big,10,small]"]
     );
 }
+
+/// Is every frame's clause owned by the engine's snapshots or its
+/// [`super::Keep`]? (Frames point at their clauses without a count.)
+fn every_frame_clause_is_owned(m: &Machine) -> bool {
+    use std::collections::HashSet;
+    let mut owned: HashSet<*const super::Clause> = HashSet::new();
+    owned.insert(Arc::as_ptr(&m.catch_exit));
+    let lists = m.pcache.iter().filter_map(|e| e.1.as_ref());
+    for l in lists.chain(m.keep.retired.iter()) {
+        owned.extend(l.iter().map(Arc::as_ptr));
+    }
+    owned.extend(m.keep.held.iter().map(Arc::as_ptr));
+    m.frames.iter().all(|f| owned.contains(&f.clause))
+}
+
+#[test]
+fn a_retracted_clause_runs_on_in_its_frame_while_the_program_churns() {
+    // A frame points at its clause without a count of its own (see
+    // `Keep`). Here the running clause retracts itself, and then enough
+    // calls of changed predicates follow to sweep the engine's owners many
+    // times over. At the first answer the clause's frame is still live
+    // (`member/2` left a choicepoint in it) and must be owned; the rest of
+    // its body must run as compiled on backtracking.
+    let mut m = machine(
+        ":- dynamic(self/1). :- dynamic(junk/1).
+         self(X) :- retract((self(_) :- _)), churn(2000), member(Y, [1, 2]),
+             A = f(Y, 2, 3), B = g(A, A), C = [B, B, B], length(C, N),
+             X = done(N, A, B).
+         churn(0) :- !.
+         churn(N) :- \\+ self(_), assertz(junk(N)), junk(N), retract(junk(N)),
+             assertz((junk(N) :- a, b, c, d, e)), retract((junk(N) :- _)),
+             N1 is N - 1, churn(N1).",
+    );
+    let ops = m.db.ops.read().unwrap().clone();
+    let flags = m.db.read_flags();
+    let rt = Reader::new("self(X) .")
+        .next_term(&ops, &flags)
+        .unwrap()
+        .unwrap();
+    let mut vars = Vec::new();
+    let g = copy::materialize(&mut m.heap, &rt.term, &mut vars);
+    m.roots.push(vars[0]);
+    let text = |m: &mut Machine| {
+        let x = m.roots[0];
+        library::messages::term_text(m, x, true)
+    };
+    assert_eq!(m.start_query(g).ok(), Some(true));
+    assert!(every_frame_clause_is_owned(&m));
+    assert_eq!(text(&mut m), "done(3,f(1,2,3),g(f(1,2,3),f(1,2,3)))");
+    assert_eq!(m.next_solution().ok(), Some(true));
+    assert_eq!(text(&mut m), "done(3,f(2,2,3),g(f(2,2,3),f(2,2,3)))");
+    assert_eq!(m.next_solution().ok(), Some(false));
+    m.end_query();
+    m.roots.clear();
+    m.reset();
+    // It is gone for the calls after.
+    assert!(answers(&mut m, "self(X)").is_empty());
+}
+
+#[test]
+fn what_frames_point_at_is_given_back_as_the_program_changes() {
+    // Every change of a predicate retires the engine's snapshot of it; in
+    // a long loop the owners are swept, not kept to the query's end.
+    let mut m = machine(
+        ":- dynamic(c/1).
+         loop(0) :- !.
+         loop(N) :- assertz(c(N)), c(N), retract(c(N)), call((true, true)),
+             N1 is N - 1, loop(N1).",
+    );
+    let q = "loop(100000), statistics(inferences, X)";
+    let ops = m.db.ops.read().unwrap().clone();
+    let flags = m.db.read_flags();
+    let rt = Reader::new(&format!("{q} ."))
+        .next_term(&ops, &flags)
+        .unwrap()
+        .unwrap();
+    let mut vars = Vec::new();
+    let g = copy::materialize(&mut m.heap, &rt.term, &mut vars);
+    assert_eq!(m.start_query(g).ok(), Some(true));
+    let kept = m.keep.retired.len() + m.keep.held.len();
+    assert!(kept < 2 * super::KEEP_MIN, "{kept} owners kept");
+    m.end_query();
+    m.reset();
+    assert_eq!(m.keep.retired.len() + m.keep.held.len(), 0);
+}
