@@ -354,12 +354,14 @@ pub struct Clause {
     /// The goal's arguments of a chain rule (a body of one call, after
     /// the `prefix`), compiled; empty for any other clause.
     pub chain: Vec<Put>,
-    /// How many instructions of the body, inline builtins, cuts and
-    /// `fail`, come before its one call or its end, when the body is of
-    /// that form:
-    /// `enter_clause` runs them on the head's slots and calls the goal
-    /// without a frame (`len([_|T], N0, N) :- N1 is N0 + 1, len(T, N1, N)`,
-    /// `p(X) :- X > 0, !.`). [`NO_PREFIX`] for any other body.
+    /// How many instructions the body begins with that are inline
+    /// builtins, cuts and `fail`: `enter_clause` runs them on the head's
+    /// slots before any frame is made. A body that is only those, or those
+    /// and then one call, needs no frame at all (`len([_|T], N0, N) :-
+    /// N1 is N0 + 1, len(T, N1, N)`, `p(X) :- X > 0, !.`); any other body
+    /// gets its frame after them, so that a clause whose guard fails
+    /// (`match(L, [Y|R]) :- nonvar(Y), Y = star(X), !, ...` in `browse`)
+    /// never makes one. [`NO_PREFIX`] when the body begins otherwise.
     pub prefix: u32,
     /// Big integers of the template.
     pub bigs: Vec<Arc<BigInt>>,
@@ -758,9 +760,13 @@ impl<'a, S: Store> Compiler<'a, S> {
         // nothing.
         let prefix = {
             let plain = |i: &Instr| matches!(i, Instr::Inline(..) | Instr::Cut | Instr::Fail);
-            match self.body.split_last() {
-                Some((Instr::Call(..), rest)) if rest.iter().all(plain) => rest.len() as u32,
-                Some(_) if self.body.iter().all(plain) => self.body.len() as u32,
+            let lead = self.body.iter().take_while(|i| plain(i)).count();
+            match self.body.get(lead) {
+                // Only plain instructions, or those and one call.
+                None => lead as u32,
+                Some(Instr::Call(..)) if lead + 1 == self.body.len() => lead as u32,
+                // A frame after the plain ones.
+                _ if lead > 0 => lead as u32,
                 _ => NO_PREFIX,
             }
         };
@@ -779,7 +785,11 @@ impl<'a, S: Store> Compiler<'a, S> {
             }
         }
         let last = match self.body.last() {
-            Some(Instr::Call(p, base)) if prefix != NO_PREFIX => Some((p.arity, *base)),
+            Some(Instr::Call(p, base))
+                if prefix != NO_PREFIX && prefix as usize + 1 == self.body.len() =>
+            {
+                Some((p.arity, *base))
+            }
             _ => None,
         };
         let chain = match last {

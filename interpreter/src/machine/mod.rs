@@ -725,7 +725,7 @@ impl Machine {
 
     fn push_cp(&mut self, kind: CpKind, cont: Cont, nargs: usize) {
         let args_base = self.argstack.len() as u32;
-        self.argstack.extend_from_slice(&self.areg[..nargs]);
+        push_cells(&mut self.argstack, &self.areg[..nargs]);
         self.cps.push(ChoicePoint {
             kind,
             heap_top: self.heap.len() as u32,
@@ -811,7 +811,7 @@ impl Machine {
                     let cont = cp.cont;
                     let (ab, na) = (cp.args_base as usize, cp.nargs as usize);
                     self.areg.clear();
-                    self.areg.extend_from_slice(&self.argstack[ab..ab + na]);
+                    push_cells(&mut self.areg, &self.argstack[ab..ab + na]);
                     let kw = self.call_word();
                     let later = clauses.find_word(
                         kw,
@@ -925,7 +925,7 @@ impl Machine {
                 return true;
             }
         }
-        if pc == cl.prefix {
+        if pc == cl.prefix && pc as usize + 1 == cl.body.len() {
             if let Instr::Call(p, _) = &cl.body[pc as usize] {
                 // A chain rule `H :- G.`: build G's arguments straight from
                 // the head's bindings and call it with the caller's
@@ -956,7 +956,7 @@ impl Machine {
         // below `reset_from`, some above), a new variable for the rest.
         let base = self.heap.len() as u32;
         let set = (cl.reset_from as usize).min(nv);
-        self.heap.cells.extend_from_slice(&self.slots[..set]);
+        push_cells(&mut self.heap.cells, &self.slots[..set]);
         for n in set..nv {
             let s = self.slots[n];
             self.heap.cells.push(if is_unset(s) {
@@ -1546,6 +1546,29 @@ impl Machine {
                 }
             }
         }
+        // An output argument: with `FRAME` false, a variable met here first
+        // (its slot unset) takes the value itself, as WAM's get_variable
+        // does, instead of a new heap variable bound to it that the frame
+        // made after the prefix would reach through one more reference.
+        #[inline(always)]
+        fn out<const FRAME: bool>(
+            m: &mut Machine,
+            cl: &Clause,
+            at: u32,
+            vars: u32,
+            value: Cell,
+        ) -> bool {
+            if !FRAME {
+                if let Cell::Ref(n) = cl.template_cell(at) {
+                    if is_unset(m.slot(n)) {
+                        m.set_slot(n, value);
+                        return true;
+                    }
+                }
+            }
+            let a = arg::<FRAME>(m, cl, at, vars);
+            m.unify(a, value)
+        }
         // Arithmetic reads its expressions from the template, unbuilt.
         let eval = |m: &Machine, k: u32| {
             fast_eval_template::<FRAME>(m, cl, cl.template_cell(base + k), vars)
@@ -1553,8 +1576,7 @@ impl Machine {
         match op {
             Inline::Is => {
                 let v = eval(self, 1)?;
-                let a = arg::<FRAME>(self, cl, base, vars);
-                return Some(self.unify(a, Cell::Int(v)));
+                return Some(out::<FRAME>(self, cl, base, vars, Cell::Int(v)));
             }
             Inline::Lt | Inline::Gt | Inline::Le | Inline::Ge | Inline::ArEq | Inline::ArNe => {
                 let x = eval(self, 0)?;
@@ -1569,6 +1591,16 @@ impl Machine {
                 });
             }
             _ => {}
+        }
+        if op == Inline::Unify && !FRAME {
+            // `X = T` with `X` met first: `X` is `T`, built (unless building
+            // `T` made `X`, as in `X = f(X)`).
+            if let Cell::Ref(n) = cl.template_cell(base) {
+                if is_unset(self.slot(n)) {
+                    let b = arg::<FRAME>(self, cl, base + 1, vars);
+                    return Some(out::<FRAME>(self, cl, base, vars, b));
+                }
+            }
         }
         let a = arg::<FRAME>(self, cl, base, vars);
         Some(match op {
@@ -1595,8 +1627,7 @@ impl Machine {
                     return None;
                 }
                 let x = self.heap.cell(first + i as u32 - 1);
-                let out = arg::<FRAME>(self, cl, base + 2, vars);
-                self.unify(x, out)
+                out::<FRAME>(self, cl, base + 2, vars, x)
             }
             Inline::Functor => {
                 let t = self.heap.deref(a);
@@ -1607,9 +1638,8 @@ impl Machine {
                     Some((f, n, _)) => (Cell::Atom(f), n as i64),
                     None => (t, 0),
                 };
-                let n = arg::<FRAME>(self, cl, base + 1, vars);
-                let k = arg::<FRAME>(self, cl, base + 2, vars);
-                self.unify(n, name) && self.unify(k, Cell::Int(arity))
+                out::<FRAME>(self, cl, base + 1, vars, name)
+                    && out::<FRAME>(self, cl, base + 2, vars, Cell::Int(arity))
             }
             _ => op.test(self.heap.deref(a)),
         })
@@ -2024,6 +2054,37 @@ impl Machine {
             self.set_inference_limit(u64::MAX);
             self.set_deadline(None);
         }
+    }
+}
+
+/// Append `src` to `dst`: `extend_from_slice` with the short copies
+/// (a call's registers, a frame's variables) made inline. The library's
+/// `memcpy`, which `extend_from_slice` and any copying loop become, was
+/// about 2.5 % of `browse`, `boyer` and `serialise` (perf), most of it the
+/// cost of calling it for a few cells.
+#[inline(always)]
+fn push_cells(dst: &mut Vec<Cell>, src: &[Cell]) {
+    #[inline(always)]
+    fn fixed<const N: usize>(dst: &mut Vec<Cell>, src: &[Cell]) {
+        let len = dst.len();
+        dst.reserve(N);
+        // SAFETY: `src` holds N cells (the caller matched its length),
+        // room for N more was reserved, and the two do not overlap (`dst`
+        // is borrowed mutably).
+        unsafe {
+            std::ptr::copy_nonoverlapping(src.as_ptr(), dst.as_mut_ptr().add(len), N);
+            dst.set_len(len + N);
+        }
+    }
+    match src.len() {
+        0 => {}
+        1 => dst.push(src[0]),
+        2 => fixed::<2>(dst, src),
+        3 => fixed::<3>(dst, src),
+        4 => fixed::<4>(dst, src),
+        5 => fixed::<5>(dst, src),
+        6 => fixed::<6>(dst, src),
+        _ => dst.extend_from_slice(src),
     }
 }
 

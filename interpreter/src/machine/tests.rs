@@ -882,6 +882,17 @@ fn an_inline_prefix_answers_as_the_same_body_in_a_frame() {
         "atom(X), fail",
         "integer(X), X > 1, !, fail",
         "!, Z = X",
+        // A guard, then a body that needs a frame made after it.
+        "integer(X), X > 1, Y is X - 1, q(Y, A), q(A, Z)",
+        "atom(X), !, q(X, A), Z = A",
+        "nonvar(X), X = f(W), !, q(W, A), q(A, Z)",
+        "Y is X * 3, ( Y > 4 -> Z = big(Y) ; Z = small(Y) )",
+        "X \\== 0, Y = g(X, V), q(Y, A), Z = A-V",
+        // Outputs met first in the prefix take their values directly.
+        "A = B, B = X, A == X, q(A, Z)",
+        "functor(X, F, N), arg(1, f(N), M), q(F-M, Z)",
+        "Y = f(A, B), A = X, B = A, q(Y, Z)",
+        "N is 3, arg(N, h(1, 2, X), A), A == X, q(A, Z)",
     ];
     let mut prog = String::from(
         "q(Y, Z) :- Z = got(Y).\n\
