@@ -223,6 +223,24 @@ impl Inline {
         )
     }
 
+    /// Is it a type test of one cell (`var/1` ... `callable/1`), which
+    /// [`Inline::test`] answers?
+    #[inline(always)]
+    pub fn is_type_test(self) -> bool {
+        matches!(
+            self,
+            Inline::Var
+                | Inline::Nonvar
+                | Inline::Atom
+                | Inline::Number
+                | Inline::Integer
+                | Inline::Float
+                | Inline::Atomic
+                | Inline::Compound
+                | Inline::Callable
+        )
+    }
+
     /// The inline form of a builtin, if it has one.
     pub fn of(name: &str, arity: u32) -> Option<Inline> {
         Some(match (name, arity) {

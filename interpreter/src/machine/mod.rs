@@ -991,6 +991,23 @@ impl Machine {
                     if self.inferences >= self.stop_at {
                         break;
                     }
+                    // A type test of a variable the head set (`var(G), !,
+                    // fail`, `nonvar(Y), Y = star(X), !`): read the slot,
+                    // without the general inline form's set-up (a third
+                    // of the prefix's cost in `meta_qsort`).
+                    if op.is_type_test() {
+                        if let Cell::Ref(n) = cl.template_cell(*base) {
+                            let s = self.slot(n);
+                            if !is_unset(s) {
+                                self.inferences += 1;
+                                if !op.test(self.heap.deref(s)) {
+                                    return None;
+                                }
+                                pc += 1;
+                                continue;
+                            }
+                        }
+                    }
                     let ok = self.inline::<false>(*op, cl, *base, 0);
                     let Some(ok) = ok else {
                         break;
