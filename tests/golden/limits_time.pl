@@ -23,3 +23,7 @@ doubling(X) :- with_output_to(string(_), print(X)), doubling([X, -2.5, X|0]).
 % there (it was counted from the last poll's mark, which the loop never
 % passed again: 100 rounds ran 10 s; found by the run_program fuzz target).
 rounds :- between(1, 100, _), length(X, 1114112), sort(0, @>=, X, _), fail.
+% Two integers of a million bits each: their gcd took num-integer's binary
+% gcd 5.5 s in one call, past any limit; the binary gcd, written out, reads
+% the deadline every 1,024 steps (left open by the run_program fuzz target).
+gcd_big(G) :- A is 3 ^ 700000 + 1, B is 7 ^ 380000 + 3, G is gcd(A, B).

@@ -1048,8 +1048,8 @@ fn binary(op: Op, x: Num, y: Num, ctx: &mut ArithCtx) -> PResult<Num> {
         Op::And => bitwise(x, y, |a, b| a & b, |a, b| a & b),
         Op::Or => bitwise(x, y, |a, b| a | b, |a, b| a | b),
         Op::Xor => bitwise(x, y, |a, b| a ^ b, |a, b| a ^ b),
-        Op::Gcd => gcd(x, y),
-        Op::Lcm => lcm(x, y),
+        Op::Gcd => gcd(x, y, ctx),
+        Op::Lcm => lcm(x, y, ctx),
         Op::GetBit => getbit(x, y),
         other => Err(not_evaluable_op(other)),
     }
@@ -1560,10 +1560,10 @@ fn from_u128(v: u128) -> Num {
 }
 
 /// `gcd/2` (SWI): never negative; `gcd(0, 0)` is 0.
-fn gcd(x: Num, y: Num) -> PResult<Num> {
+fn gcd(x: Num, y: Num, ctx: &mut ArithCtx) -> PResult<Num> {
     Ok(match ints(x, y)? {
         Ints::Small(a, b) => from_u128(u128::from(gcd_u64(a.unsigned_abs(), b.unsigned_abs()))),
-        Ints::Large(a, b) => Num::from_big(big_gcd(a.abs(), b.abs())),
+        Ints::Large(a, b) => Num::from_big(big_gcd(a.abs(), b.abs(), ctx)?),
     })
 }
 
@@ -1572,22 +1572,54 @@ fn gcd(x: Num, y: Num) -> PResult<Num> {
 /// in the larger even when the other is 1 (`gcd(-1, 255 ^ 100000)` took
 /// 0.7 s, found by the `run_program` fuzz target). One Euclid step first
 /// brings the larger below the smaller when their sizes differ by half or
-/// more (one division, linear in the larger for a small divisor); two
-/// operands of about the same size still take the binary gcd's time.
-fn big_gcd(a: BigInt, b: BigInt) -> BigInt {
+/// more (one division, linear in the larger for a small divisor). Two
+/// operands of about the same size take the binary gcd, here written out
+/// so that it reads Ctrl-C and the deadline of `call_with_time_limit/2`
+/// every 1,024 steps: two of a million bits each took 5.5 s in one
+/// uninterruptible call. (Euclid's steps throughout were no answer: each
+/// division of two operands of a size cost so much that the same gcd took
+/// 198 s.)
+fn big_gcd(a: BigInt, b: BigInt, ctx: &mut ArithCtx) -> PResult<BigInt> {
     let (small, large) = if a.bits() <= b.bits() { (a, b) } else { (b, a) };
     if small.is_zero() {
-        return large;
+        return Ok(large);
     }
-    if small.bits() * 2 <= large.bits() {
+    let (mut m, mut n) = if small.bits() * 2 <= large.bits() {
         let rest = &large % &small;
-        return small.gcd(&rest);
+        (rest.into_parts().1, small.into_parts().1)
+    } else {
+        (large.into_parts().1, small.into_parts().1)
+    };
+    if m.is_zero() {
+        return Ok(BigInt::from(n));
     }
-    small.gcd(&large)
+    // Stein's algorithm: strip the common power of two, then subtract the
+    // smaller odd number from the larger and strip the twos again.
+    let shift = m
+        .trailing_zeros()
+        .unwrap_or(0)
+        .min(n.trailing_zeros().unwrap_or(0));
+    n >>= n.trailing_zeros().unwrap_or(0);
+    let mut steps = 0u32;
+    while !m.is_zero() {
+        m >>= m.trailing_zeros().unwrap_or(0);
+        if n > m {
+            std::mem::swap(&mut n, &mut m);
+        }
+        m -= &n;
+        steps = steps.wrapping_add(1);
+        if steps & 1023 == 0 {
+            if let Some(s) = ctx.stop_now() {
+                ctx.stopped = Some(s);
+                return Err(PrologError::Instantiation);
+            }
+        }
+    }
+    Ok(BigInt::from(n << shift))
 }
 
 /// `lcm/2` (SWI): never negative; 0 when either argument is 0.
-fn lcm(x: Num, y: Num) -> PResult<Num> {
+fn lcm(x: Num, y: Num, ctx: &mut ArithCtx) -> PResult<Num> {
     Ok(match ints(x, y)? {
         Ints::Small(0, _) | Ints::Small(_, 0) => Int(0),
         Ints::Small(a, b) => {
@@ -1595,7 +1627,11 @@ fn lcm(x: Num, y: Num) -> PResult<Num> {
             from_u128(u128::from(a / gcd_u64(a, b)) * u128::from(b))
         }
         Ints::Large(a, b) if a.is_zero() || b.is_zero() => Int(0),
-        Ints::Large(a, b) => Num::from_big(a.lcm(&b).abs()),
+        Ints::Large(a, b) => {
+            let (a, b) = (a.abs(), b.abs());
+            let g = big_gcd(a.clone(), b.clone(), ctx)?;
+            Num::from_big(a / g * b)
+        }
     })
 }
 
@@ -2249,6 +2285,17 @@ mod tests {
         is("getbit(**(2,100),100)", Int(1));
         is("gcd(-12,18)", Int(6));
         is("gcd(-1,^(255,100000))", Int(1));
+        // Past GCD_DIRECT_BITS: Euclid's steps, then the binary gcd.
+        let p3 = BigInt::from(3).pow(50000);
+        is(
+            "gcd(*(^(3,50000),^(5,30)),*(^(3,50000),^(7,30)))",
+            Num::from_big(p3.clone()),
+        );
+        is(
+            "lcm(*(^(3,50000),5),*(^(3,50000),-7))",
+            Num::from_big(p3 * 35),
+        );
+        is("gcd(-(^(2,70000),1),-(^(2,69999),1))", Int(1));
         is("gcd(^(3,100),*(^(3,30),^(2,300)))", Int(205891132094649));
         is(
             "gcd(^(6,300),^(-4,101))",

@@ -1133,24 +1133,34 @@ impl Machine {
     #[inline]
     fn clause_snapshot(&mut self, pred: &Predicate) -> *const database::ClauseList {
         let id = pred.id as usize;
+        let v = pred.version.load(Ordering::Acquire);
+        if let Some((at, Some(a))) = self.pcache.get(id) {
+            if *at == v {
+                return Arc::as_ptr(a);
+            }
+        }
+        self.refresh_snapshot(pred, v)
+    }
+
+    /// [`Machine::clause_snapshot`] when the cache has no snapshot of
+    /// `pred` at version `v`.
+    #[cold]
+    #[inline(never)]
+    fn refresh_snapshot(&mut self, pred: &Predicate, v: u64) -> *const database::ClauseList {
+        let id = pred.id as usize;
         if id >= self.pcache.len() {
             self.pcache.resize(id + 1, (u64::MAX, None));
         }
-        let v = pred.version.load(Ordering::Acquire);
-        let e = &mut self.pcache[id];
-        if e.0 != v || e.1.is_none() {
-            // The old snapshot may still hold the clause of a running frame
-            // or a choicepoint's alternatives: it is retired, not dropped.
-            let old = std::mem::replace(e, (v, Some(pred.clauses.load_full())));
-            if let Some(old) = old.1 {
-                self.keep.retired.push(old);
-                self.note_kept();
-            }
+        let fresh = pred.clauses.load_full();
+        let ptr = Arc::as_ptr(&fresh);
+        // The old snapshot may still hold the clause of a running frame or
+        // a choicepoint's alternatives: it is retired, not dropped.
+        let old = std::mem::replace(&mut self.pcache[id], (v, Some(fresh)));
+        if let Some(old) = old.1 {
+            self.keep.retired.push(old);
+            self.note_kept();
         }
-        match &self.pcache[id].1 {
-            Some(a) => Arc::as_ptr(a),
-            None => std::ptr::null(),
-        }
+        ptr
     }
 
     fn unknown_procedure(&mut self, pred: &Predicate) -> PResult<bool> {
