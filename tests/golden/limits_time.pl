@@ -27,3 +27,8 @@ rounds :- between(1, 100, _), length(X, 1114112), sort(0, @>=, X, _), fail.
 % gcd 5.5 s in one call, past any limit; the binary gcd, written out, reads
 % the deadline every 1,024 steps (left open by the run_program fuzz target).
 gcd_big(G) :- A is 3 ^ 700000 + 1, B is 7 ^ 380000 + 3, G is gcd(A, B).
+% A failure-driven loop that writes a big integer each round: the writer
+% asked its stop check every 4,096 steps, and an integer of a million bits
+% is one step of 85 ms, so the loop ran to its end, 85 s past the limit
+% (found by the run_program fuzz target). It asks right after such a step.
+bigwrite :- between(1, 1000, _), X is 1 << 1000000, with_output_to(string(S), writeq(X)), S == "", fail.

@@ -211,6 +211,7 @@ fn write_plain<S: Store>(store: &S, t: Cell, opts: &WriteOptions, ops: &OpTable,
             flags: 0,
         },
         names: FxHashMap::default(),
+        check_now: false,
     };
     w.collect_names(t);
     w.run(t);
@@ -582,7 +583,16 @@ struct Writer<'w, 'o, S: Store> {
     /// Names of variables (by address) from `variable_names` or
     /// `canonical_vars`.
     names: FxHashMap<u32, String>,
+    /// The last step was long (a big integer's digits): ask `opts.stop` at
+    /// once rather than thousands of steps later.
+    check_now: bool,
 }
+
+/// A big integer of more bits than this takes long enough to write (a
+/// million bits: 85 ms) that the writer asks its stop check right after
+/// it: a failure-driven loop writing one each round ran 24 s past a
+/// 0.1 s time limit (found by the run_program fuzz target).
+const BIG_WRITE_CHECK_BITS: u64 = 1 << 16;
 
 impl<S: Store> Writer<'_, '_, S> {
     /// Fill `names` from the options before writing.
@@ -650,7 +660,7 @@ impl<S: Store> Writer<'_, '_, S> {
         let mut steps: u32 = 0;
         while let Some(task) = stack.pop() {
             steps = steps.wrapping_add(1);
-            if steps & 0xfff == 0 {
+            if steps & 0xfff == 0 || std::mem::take(&mut self.check_now) {
                 if let Some(stop) = self.opts.stop {
                     if (stop.0)(self.out.buf.len()) {
                         return;
@@ -698,6 +708,13 @@ impl<S: Store> Writer<'_, '_, S> {
                     });
                 }
                 Task::ListTail { tail, depth } => self.list_tail(tail, depth, &mut stack),
+            }
+        }
+        // A long last step (the term is one big integer) is checked too:
+        // the stop records why, and the caller raises.
+        if std::mem::take(&mut self.check_now) {
+            if let Some(stop) = self.opts.stop {
+                (stop.0)(self.out.buf.len());
             }
         }
     }
@@ -800,7 +817,9 @@ impl<S: Store> Writer<'_, '_, S> {
                 self.out.put_token(&i.to_string());
             }
             Cell::Big(i) => {
-                let s = self.store.big(i).to_string();
+                let b = self.store.big(i);
+                self.check_now = b.bits() > BIG_WRITE_CHECK_BITS;
+                let s = b.to_string();
                 self.out.put_token(&s);
             }
             Cell::Flt(f) => {
