@@ -32,3 +32,9 @@ gcd_big(G) :- A is 3 ^ 700000 + 1, B is 7 ^ 380000 + 3, G is gcd(A, B).
 % is one step of 85 ms, so the loop ran to its end, 85 s past the limit
 % (found by the run_program fuzz target). It asks right after such a step.
 bigwrite :- between(1, 1000, _), X is 1 << 1000000, with_output_to(string(S), writeq(X)), S == "", fail.
+% A recursion whose every call makes a power of 660,000 bits (15 ms): the
+% bits that make the next call poll were counted per call, never passing
+% the million of one, so the deadline was read every 4,096 calls: the 1,000
+% calls here ran to their end, 15 s (found by the run_program fuzz target).
+powrec(0) :- !.
+powrec(N) :- _ is 97 ^ 100000, N1 is N - 1, powrec(N1).

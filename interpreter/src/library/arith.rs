@@ -415,14 +415,20 @@ fn zero_div() -> PrologError {
 
 thread_local! {
     /// The bits of the big integers this thread's evaluations have made
-    /// since [`take_big_bits`] was last asked: a measure of the work one
-    /// `is/2` did, which may be seconds for one call.
+    /// since they last passed [`big_bits_past`]'s limit: a measure of the
+    /// work the evaluations did, which may be seconds for one call.
     static BIG_BITS: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
 }
 
-/// The bits of big integers made since the last call (see [`BIG_BITS`]).
-pub fn take_big_bits() -> u64 {
-    BIG_BITS.replace(0)
+/// The bits of big integers made since the last time they passed
+/// `limit` (see [`BIG_BITS`]): whether they pass it now, and if so they are
+/// counted from 0 again.
+pub fn big_bits_past(limit: u64) -> bool {
+    let passed = BIG_BITS.get() > limit;
+    if passed {
+        BIG_BITS.set(0);
+    }
+    passed
 }
 
 /// Results too large to build (SWI raises a resource error on its stacks).

@@ -305,9 +305,11 @@ fn is(m: &mut Machine, args: &[Cell]) -> PResult<bool> {
 /// Big integers of millions of bits take seconds to make, in one call:
 /// the next call then polls (Ctrl-C, `call_with_time_limit/2`) instead of
 /// 4,096 calls later (a loop of such powers under a time limit of 0.1 s
-/// ran for hours; found by the `run_program` fuzz target).
+/// ran for hours; found by the `run_program` fuzz target). The bits are
+/// counted over calls: a recursion whose every call makes a power of
+/// 660,000 bits (15 ms) polled only every 4,096 calls too.
 fn after_big_work(m: &mut Machine) {
-    if arith::take_big_bits() > 1 << 20 {
+    if arith::big_bits_past(1 << 20) {
         m.poll_soon();
     }
 }
