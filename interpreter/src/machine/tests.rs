@@ -19,14 +19,21 @@ fn machine(program: &str) -> Machine {
     m
 }
 
-/// Run a query; return the text of `X` for every answer (or "true").
-fn answers(m: &mut Machine, q: &str) -> Vec<String> {
+/// Read the query `q` onto the heap: the goal, its variables (in order of
+/// first occurrence) and the read term.
+fn goal(m: &mut Machine, q: &str) -> (Cell, Vec<Cell>, crate::reader::ReadTerm) {
     let ops = m.db.ops.read().unwrap().clone();
     let flags = m.db.read_flags();
     let text = format!("{q} .");
     let rt = Reader::new(&text).next_term(&ops, &flags).unwrap().unwrap();
     let mut vars = Vec::new();
     let g = copy::materialize(&mut m.heap, &rt.term, &mut vars);
+    (g, vars, rt)
+}
+
+/// Run a query; return the text of `X` for every answer (or "true").
+fn answers(m: &mut Machine, q: &str) -> Vec<String> {
+    let (g, vars, rt) = goal(m, q);
     let x = rt
         .var_names
         .iter()
@@ -119,14 +126,7 @@ fn catch_and_throw() {
 #[test]
 fn first_argument_indexing_leaves_no_choicepoint() {
     let mut m = machine(PROG);
-    let ops = m.db.ops.read().unwrap().clone();
-    let flags = m.db.read_flags();
-    let rt = Reader::new("len([a,b,c], X) .")
-        .next_term(&ops, &flags)
-        .unwrap()
-        .unwrap();
-    let mut vars = Vec::new();
-    let g = copy::materialize(&mut m.heap, &rt.term, &mut vars);
+    let (g, _, _) = goal(&mut m, "len([a,b,c], X)");
     assert!(m.start_query(g).unwrap());
     assert!(!m.query_has_alternatives());
     m.end_query();
@@ -975,14 +975,7 @@ fn a_retracted_clause_runs_on_in_its_frame_while_the_program_churns() {
              assertz((junk(N) :- a, b, c, d, e)), retract((junk(N) :- _)),
              N1 is N - 1, churn(N1).",
     );
-    let ops = m.db.ops.read().unwrap().clone();
-    let flags = m.db.read_flags();
-    let rt = Reader::new("self(X) .")
-        .next_term(&ops, &flags)
-        .unwrap()
-        .unwrap();
-    let mut vars = Vec::new();
-    let g = copy::materialize(&mut m.heap, &rt.term, &mut vars);
+    let (g, vars, _) = goal(&mut m, "self(X)");
     m.roots.push(vars[0]);
     let text = |m: &mut Machine| {
         let x = m.roots[0];
@@ -1011,15 +1004,7 @@ fn what_frames_point_at_is_given_back_as_the_program_changes() {
          loop(N) :- assertz(c(N)), c(N), retract(c(N)), call((true, true)),
              N1 is N - 1, loop(N1).",
     );
-    let q = "loop(100000), statistics(inferences, X)";
-    let ops = m.db.ops.read().unwrap().clone();
-    let flags = m.db.read_flags();
-    let rt = Reader::new(&format!("{q} ."))
-        .next_term(&ops, &flags)
-        .unwrap()
-        .unwrap();
-    let mut vars = Vec::new();
-    let g = copy::materialize(&mut m.heap, &rt.term, &mut vars);
+    let (g, _, _) = goal(&mut m, "loop(100000), statistics(inferences, X)");
     assert_eq!(m.start_query(g).ok(), Some(true));
     let kept = m.keep.retired.len() + m.keep.held.len();
     assert!(kept < 2 * super::KEEP_MIN, "{kept} owners kept");
