@@ -362,6 +362,11 @@ pub struct Clause {
     pub kw: u64,
     /// The head, compiled (see [`HeadOp`]).
     pub head_ops: Vec<HeadOp>,
+    /// Does `Machine::head_may_match` pass every call? (No argument of the
+    /// head is a constant, a list or a structure: `interpret(G, _)`.) The
+    /// test is then skipped when a later clause is weighed for a
+    /// choicepoint.
+    pub matches_any: bool,
     /// The subterms of the head's structure arguments.
     pub subs: Vec<Sub>,
     /// Slots from this one on are reset to unset on entry: variables first
@@ -832,8 +837,12 @@ impl<'a, S: Store> Compiler<'a, S> {
                 .collect(),
             _ => Vec::new(),
         };
+        let matches_any = head_ops
+            .iter()
+            .all(|op| matches!(op, HeadOp::First(..) | HeadOp::Val(..) | HeadOp::Tmpl(..)));
         (
             Clause {
+                matches_any,
                 head_ops,
                 subs,
                 reset_from,

@@ -1096,7 +1096,7 @@ impl Machine {
     /// told apart by another argument or inside a list (`name([world|S], S)`
     /// against `name([prolog|S], S)`), without its JIT indexes.
     fn head_may_match(&self, cl: &Clause) -> bool {
-        if self.areg.len() < cl.arity as usize {
+        if cl.matches_any || self.areg.len() < cl.arity as usize {
             return true;
         }
         let heap = &self.heap;
