@@ -24,8 +24,9 @@ pub fn flat_of<S: Store>(store: &S, t: Cell) -> FlatTerm {
 /// As [`flat_of`], also returning the store's variable cells in number order.
 pub fn flat_of_with_vars<S: Store>(store: &S, t: Cell) -> (FlatTerm, Vec<Cell>) {
     let mut out = FlatTerm::default();
-    let mut vars: FxHashMap<u32, u32> = FxHashMap::default();
-    let mut var_cells = Vec::new();
+    // Variables are numbered after the walk (`number_vars`): the walk
+    // leaves each one's store address in place and notes where.
+    let mut var_at: Vec<u32> = Vec::new();
     out.cells.push(Cell::Atom(atoms::NIL));
     let mut work: Vec<(u32, Cell)> = vec![(0, t)];
     // Past a budget of compounds, remember where each source compound was
@@ -63,20 +64,63 @@ pub fn flat_of_with_vars<S: Store>(store: &S, t: Cell) -> (FlatTerm, Vec<Cell>) 
             }
         }
         let v = match c {
-            Cell::Ref(a) => {
-                let n = *vars.entry(a).or_insert_with(|| {
-                    var_cells.push(c);
-                    var_cells.len() as u32 - 1
-                });
-                Cell::Ref(n)
+            Cell::Ref(_) => {
+                var_at.push(d);
+                c
             }
             Cell::Lst(_) | Cell::Cmp(_) => push_block(store, c, &mut out.cells, &mut work),
             other => copy_atomic(store, other, &mut out.bigs, &mut out.strs),
         };
         out.cells[d as usize] = v;
     }
+    let var_cells = number_vars(&mut out.cells, &var_at);
     out.nvars = var_cells.len() as u32;
     (out, var_cells)
+}
+
+/// Number the variables a copy left at `var_at` (each a store address,
+/// `Ref(a)`) `Ref(0)`, `Ref(1)`, ... in that order of first occurrence;
+/// return the store's variable cells in number order. Where the addresses
+/// lie close together (a list of a million fresh variables) the numbers
+/// are kept in a vector indexed by address; a hash map per variable made
+/// copying such a ball two and a half times slower than SWI-Prolog's
+/// (found by the `run_program` fuzz target).
+fn number_vars(cells: &mut [Cell], var_at: &[u32]) -> Vec<Cell> {
+    let addr = |c: Cell| match c {
+        Cell::Ref(a) => a,
+        _ => unreachable!("a noted variable's cell holds its address"),
+    };
+    let mut var_cells = Vec::new();
+    let (mut lo, mut hi) = (u32::MAX, 0);
+    for &d in var_at {
+        let a = addr(cells[d as usize]);
+        lo = lo.min(a);
+        hi = hi.max(a);
+    }
+    let dense = !var_at.is_empty() && ((hi - lo) as usize) < 4 * var_at.len() + 64;
+    if dense {
+        let mut number = vec![u32::MAX; (hi - lo) as usize + 1];
+        for &d in var_at {
+            let a = addr(cells[d as usize]);
+            let slot = &mut number[(a - lo) as usize];
+            if *slot == u32::MAX {
+                *slot = var_cells.len() as u32;
+                var_cells.push(Cell::Ref(a));
+            }
+            cells[d as usize] = Cell::Ref(*slot);
+        }
+    } else {
+        let mut number: FxHashMap<u32, u32> = FxHashMap::default();
+        for &d in var_at {
+            let a = addr(cells[d as usize]);
+            let n = *number.entry(a).or_insert_with(|| {
+                var_cells.push(Cell::Ref(a));
+                var_cells.len() as u32 - 1
+            });
+            cells[d as usize] = Cell::Ref(n);
+        }
+    }
+    var_cells
 }
 
 /// One step of an iterative copy out of `store`: reserve the block of the
@@ -171,4 +215,40 @@ pub fn materialize(heap: &mut Heap, t: &FlatTerm, vars: &mut Vec<Cell>) -> Cell 
         heap.cells.push(shift(c));
     }
     shift(root)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::term::Atom;
+
+    /// Variables are numbered in order of first occurrence, shared ones
+    /// once, whether their addresses lie close together (the vector of
+    /// `number_vars`) or a million cells apart (its hash map).
+    #[test]
+    fn variables_are_numbered_in_order_close_together_or_far_apart() {
+        for gap in [0usize, 1_000_000] {
+            let mut h = Heap::default();
+            let a = h.new_var();
+            for _ in 0..gap {
+                h.new_var();
+            }
+            let b = h.new_var();
+            let inner = h.compound(Atom::new("g"), &[a, b]);
+            let t = h.compound(Atom::new("f"), &[b, a, inner, b]);
+            let (ft, vars) = flat_of_with_vars(&h, t);
+            assert_eq!(vars, vec![b, a], "gap {gap}");
+            assert_eq!(ft.nvars, 2);
+            let refs: Vec<u32> = ft
+                .cells
+                .iter()
+                .filter_map(|c| match c {
+                    Cell::Ref(n) => Some(*n),
+                    _ => None,
+                })
+                .collect();
+            // f(B, A, g(A, B), B): the block of f, then that of g.
+            assert_eq!(refs, vec![0, 1, 0, 1, 0], "gap {gap}");
+        }
+    }
 }
