@@ -38,3 +38,8 @@ bigwrite :- between(1, 1000, _), X is 1 << 1000000, with_output_to(string(S), wr
 % calls here ran to their end, 15 s (found by the run_program fuzz target).
 powrec(0) :- !.
 powrec(N) :- _ is 97 ^ 100000, N1 is N - 1, powrec(N1).
+% A failure-driven loop whose body builds a big list and fails: the heap
+% grows only between a call and the backtracking that undoes it, where no
+% call read its growth, so 300 rounds ran to their end, 2.1 s past the
+% limit (found by the run_program fuzz target). Backtracking reads it too.
+bigrounds :- between(1, 300, _), length(_, 1114112), fail.

@@ -770,6 +770,17 @@ impl Machine {
         if self.polls & 0xfff == 0 {
             self.poll()?;
         }
+        // The heap's growth is read here too: a failure-driven loop whose
+        // body builds a big term and fails (`between(1, 300, _),
+        // length(Z, 1114112), fail`) grows the heap only between a call and
+        // the backtracking that undoes it, and no call saw it (300 rounds
+        // ran 2.1 s past a 0.1 s limit; found by the run_program fuzz
+        // target). The next call polls, after backtracking has given the
+        // heap back: polling here would weigh against `stack_limit` what
+        // is about to be freed.
+        if self.heap.cells.len() > self.poll_heap_at {
+            self.poll_soon();
+        }
         loop {
             let i = match self.cps.len() {
                 0 => return Ok(false),
